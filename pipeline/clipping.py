@@ -1,0 +1,196 @@
+"""Clipping in clip space against the six homogeneous planes (Sutherland-Hodgman), as Mesa's draw module
+does it (auxiliary/draw/draw_pipe_clip.c, do_clip_tri): only against the planes some vertex is outside of,
+one plane at a time, the new vertex interpolated from whichever end is nearer the plane, the polygon fanned
+back into triangles (p[i-1], p[i], p[0]) with the provoking vertex's flat varyings on p[0].
+
+Input and output are plain arrays: clip positions (V, 4), varyings (V, K), triangles (T, 3). Output vertices
+are the input ones followed by the clipper's new ones; `computed_in_c[i]` marks the interpolated vertices,
+whose window coordinates Mesa computes with separately rounded C arithmetic (see viewport.py).
+"""
+import numpy as np
+from .jit import kernel
+
+SMOOTH, FLAT, NOPERSPECTIVE = 0, 1, 2
+MAX_POLYGON = 3 + 6  # each plane adds at most one vertex to a convex polygon
+
+# Planes as (a, b, c, d): inside iff a*x + b*y + c*z + d*w >= 0, in Mesa's order (bit i of the outcode).
+PLANES = np.array([[-1, 0, 0, 1], [1, 0, 0, 1], [0, -1, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1], [0, 0, -1, 1]],
+                  dtype=np.float32)
+
+
+@kernel
+def outcode(x, y, z, w):
+    """Which planes the vertex is outside of (draw_llvm.c generate_clipmask: x > w, x + w < 0, ...)."""
+    code = 0
+    if x > w:
+        code |= 1
+    if x + w < 0:
+        code |= 2
+    if y > w:
+        code |= 4
+    if y + w < 0:
+        code |= 8
+    if z + w < 0:
+        code |= 16
+    if z > w:
+        code |= 32
+    return code
+
+
+@kernel
+def plane_distance(poly, i, plane):
+    """dot4(clip_pos, plane) in float32, summed left to right."""
+    d = poly[i, 0] * PLANES[plane, 0]
+    d = d + poly[i, 1] * PLANES[plane, 1]
+    d = d + poly[i, 2] * PLANES[plane, 2]
+    return d + poly[i, 3] * PLANES[plane, 3]
+
+
+@kernel
+def interpolate_vertex(dst, j, src, start, end, t, modes):
+    """dst[j] = start + t*(end - start) for the clip position and every varying (draw_pipe_clip.c interp);
+    noperspective varyings use a t recomputed on the projected x (or y) coordinate."""
+    for c in range(4):
+        dst[j, c] = src[start, c] + t * (src[end, c] - src[start, c])
+    t_screen = t
+    for k in range(2):
+        if src[end, k] != src[start, k]:
+            end_coord = src[end, k] / src[end, 3]
+            start_coord = src[start, k] / src[start, 3]
+            new_coord = dst[j, k] / dst[j, 3]
+            t_screen = (new_coord - start_coord) / (end_coord - start_coord)
+            break
+    for c in range(4, src.shape[1]):
+        tc = t_screen if modes[c - 4] == NOPERSPECTIVE else t
+        dst[j, c] = src[start, c] + tc * (src[end, c] - src[start, c])
+
+
+@kernel
+def clip_polygon(poly, origin, n, mask, scratch, scratch_origin, modes):
+    """Clip the n-vertex polygon in `poly` (rows: x y z w varyings...) against the planes in `mask`.
+    `origin[i]` is the input vertex a row came from, or -1 for a new one. Returns the vertex count,
+    with the result in `poly` / `origin` again; 0 when a NaN or infinite distance discards it."""
+    src, src_origin, dst, dst_origin = poly, origin, scratch, scratch_origin
+    swapped = False
+    for plane in range(6):
+        if not (mask >> plane) & 1 or n < 3:
+            continue
+        for c in range(src.shape[1]):  # close the loop: row n repeats row 0
+            src[n, c] = src[0, c]
+        src_origin[n] = src_origin[0]
+        out = 0
+        d_prev = plane_distance(src, 0, plane)
+        if not np.isfinite(d_prev):
+            return 0
+        for i in range(1, n + 1):
+            d = plane_distance(src, i, plane)
+            if not np.isfinite(d):
+                return 0
+            if d_prev >= 0:
+                for c in range(src.shape[1]):
+                    dst[out, c] = src[i - 1, c]
+                dst_origin[out] = src_origin[i - 1]
+                out += 1
+                crosses = d < 0
+            else:
+                crosses = not d < 0
+            if crosses:
+                denom = d - d_prev
+                if d < 0:  # going out
+                    if -d < d_prev:
+                        interpolate_vertex(dst, out, src, i, i - 1, d / denom, modes)
+                    else:
+                        interpolate_vertex(dst, out, src, i - 1, i, -d_prev / denom, modes)
+                else:      # coming in
+                    if -d_prev < d:
+                        interpolate_vertex(dst, out, src, i - 1, i, -d_prev / denom, modes)
+                    else:
+                        interpolate_vertex(dst, out, src, i, i - 1, d / denom, modes)
+                dst_origin[out] = -1
+                out += 1
+            d_prev = d
+        n = out
+        src, dst = dst, src
+        src_origin, dst_origin = dst_origin, src_origin
+        swapped = not swapped
+    if swapped:
+        poly[:n] = src[:n]
+        origin[:n] = src_origin[:n]
+    return n
+
+
+@kernel
+def clip_triangles(positions, varyings, triangles, modes):
+    """Clip every triangle. Returns (positions, varyings, computed_in_c, triangles) of the clipped draw."""
+    n_vertices, n_varyings = varyings.shape
+    codes = np.empty(n_vertices, np.int32)
+    for v in range(n_vertices):
+        codes[v] = outcode(positions[v, 0], positions[v, 1], positions[v, 2], positions[v, 3])
+    n_clipped = 0
+    for t in range(triangles.shape[0]):
+        a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        if (codes[a] | codes[b] | codes[c]) != 0 and (codes[a] & codes[b] & codes[c]) == 0:
+            n_clipped += 1
+
+    width = 4 + n_varyings
+    capacity = n_vertices + n_clipped * (MAX_POLYGON + 1)
+    out_positions = np.empty((capacity, 4), np.float32)
+    out_varyings = np.empty((capacity, n_varyings), np.float32)
+    computed_in_c = np.zeros(capacity, np.bool_)
+    out_positions[:n_vertices] = positions
+    out_varyings[:n_vertices] = varyings
+    out_triangles = np.empty((triangles.shape[0] + n_clipped * (MAX_POLYGON - 3), 3), np.int32)
+
+    poly = np.empty((MAX_POLYGON + 1, width), np.float32)
+    scratch = np.empty((MAX_POLYGON + 1, width), np.float32)
+    origin = np.empty(MAX_POLYGON + 1, np.int64)
+    scratch_origin = np.empty(MAX_POLYGON + 1, np.int64)
+    indices = np.empty(MAX_POLYGON, np.int64)
+    n_out_vertices = n_vertices
+    n_out = 0
+    for t in range(triangles.shape[0]):
+        a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        mask = codes[a] | codes[b] | codes[c]
+        if mask == 0:
+            out_triangles[n_out, 0] = a
+            out_triangles[n_out, 1] = b
+            out_triangles[n_out, 2] = c
+            n_out += 1
+            continue
+        if codes[a] & codes[b] & codes[c]:
+            continue  # wholly outside one plane
+        for k in range(3):
+            v = triangles[t, k]
+            for col in range(4):
+                poly[k, col] = positions[v, col]
+            for col in range(n_varyings):
+                poly[k, 4 + col] = varyings[v, col]
+            origin[k] = v
+        n = clip_polygon(poly, origin, 3, mask, scratch, scratch_origin, modes)
+        if n < 3:
+            continue
+        # Flat varyings come from the provoking (last) vertex; Mesa copies them onto p[0], duplicating it
+        # when p[0] is some other input vertex (the copy keeps that vertex's window position).
+        has_flat = False
+        for col in range(n_varyings):
+            if modes[col] == FLAT:
+                has_flat = True
+                poly[0, 4 + col] = varyings[c, col]
+        for i in range(n):
+            if origin[i] >= 0 and not (i == 0 and has_flat and origin[0] != c):
+                indices[i] = origin[i]
+                continue
+            for col in range(4):
+                out_positions[n_out_vertices, col] = poly[i, col]
+            for col in range(n_varyings):
+                out_varyings[n_out_vertices, col] = poly[i, 4 + col]
+            computed_in_c[n_out_vertices] = origin[i] < 0
+            indices[i] = n_out_vertices
+            n_out_vertices += 1
+        for i in range(2, n):
+            out_triangles[n_out, 0] = indices[i - 1]
+            out_triangles[n_out, 1] = indices[i]
+            out_triangles[n_out, 2] = indices[0]
+            n_out += 1
+    return (out_positions[:n_out_vertices], out_varyings[:n_out_vertices], computed_in_c[:n_out_vertices],
+            out_triangles[:n_out])

@@ -1,0 +1,95 @@
+"""moderngl buffer format strings ("3f 3f", "4f1 /i", "2i 12x", ...) and the decoding of buffer bytes into
+the float32 / int32 arrays the vertex stage reads (one array per attribute, structure of arrays)."""
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+_TOKEN = re.compile(r"^(\d*)([fiux])(\d?)$")
+# (kind, byte size) -> numpy dtype of one component in the buffer
+_COMPONENT_DTYPES = {
+    ("f", 1): np.uint8, ("f", 2): np.float16, ("f", 4): np.float32, ("f", 8): np.float64,
+    ("i", 1): np.int8, ("i", 2): np.int16, ("i", 4): np.int32,
+    ("u", 1): np.uint8, ("u", 2): np.uint16, ("u", 4): np.uint32,
+}
+
+
+class FormatError(ValueError):
+    """A buffer format string that moderngl would not accept, or that does not fit its buffer."""
+
+
+@dataclass(frozen=True)
+class Field:
+    """One attribute inside an interleaved vertex: `count` components of `kind`/`size` at `offset` bytes."""
+    kind: str          # 'f' (float; size 1 = normalized unsigned byte, as moderngl's f1), 'i' or 'u'
+    size: int          # bytes per component
+    count: int
+    offset: int
+
+    @property
+    def dtype(self):
+        return _COMPONENT_DTYPES[(self.kind, self.size)]
+
+
+@dataclass(frozen=True)
+class BufferFormat:
+    fields: tuple      # the non-padding Fields, in order
+    stride: int        # bytes per vertex (or per instance)
+    divisor: int       # 0: per vertex ('/v'); 1: per instance ('/i')
+    text: str
+
+
+def parse_format(text: str) -> BufferFormat:
+    """Parse a moderngl format string; padding ('x', '3x', 'x4') only moves the offset."""
+    tokens = text.split()
+    divisor = 0
+    if tokens and tokens[-1].startswith("/"):
+        suffix = tokens.pop()
+        if suffix not in ("/v", "/i"):
+            raise FormatError(f"format {text!r}: unsupported divisor {suffix!r} (use '/v' or '/i')")
+        divisor = 1 if suffix == "/i" else 0
+    if not tokens:
+        raise FormatError(f"format {text!r} has no attributes")
+    fields, offset = [], 0
+    for token in tokens:
+        match = _TOKEN.match(token)
+        if not match:
+            raise FormatError(f"format {text!r}: cannot read {token!r} (expected e.g. '3f', '4f1', '2i', '12x')")
+        count = int(match.group(1) or 1)
+        kind = match.group(2)
+        size = int(match.group(3) or (1 if kind == "x" else 4))
+        if count == 0:
+            raise FormatError(f"format {text!r}: {token!r} has zero components")
+        if kind == "x":
+            offset += count * size
+            continue
+        if (kind, size) not in _COMPONENT_DTYPES:
+            raise FormatError(f"format {text!r}: {token!r} has an unsupported component size {size}")
+        if count > 4:
+            raise FormatError(f"format {text!r}: {token!r} has {count} components (at most 4)")
+        fields.append(Field(kind, size, count, offset))
+        offset += count * size
+    return BufferFormat(tuple(fields), offset, divisor, text)
+
+
+def decode_field(data: bytes, fmt: BufferFormat, field: Field, rows: int, components: int,
+                 integer: bool) -> np.ndarray:
+    """Read `rows` elements of one field as a (rows, components) array for a shader input of `components`.
+
+    Missing components take GL's defaults (0, 0, 0, 1) (GL 4.6 section 10.2); extra ones are dropped.
+    Float inputs get float32 (f1 normalized: c / 255, GL 4.6 equation 2.2); integer inputs int32.
+    """
+    raw = np.ndarray((rows, field.count), dtype=field.dtype, buffer=data, offset=field.offset,
+                     strides=(fmt.stride, np.dtype(field.dtype).itemsize))
+    out_dtype = np.int32 if integer else np.float32
+    out = np.zeros((rows, components), out_dtype)
+    if components == 4 and field.count < 4:
+        out[:, 3] = 1
+    n = min(components, field.count)
+    if integer:
+        out[:, :n] = raw[:, :n]
+    elif field.kind == "f" and field.size == 1:
+        out[:, :n] = raw[:, :n].astype(np.float32) / np.float32(255)
+    else:
+        out[:, :n] = raw[:, :n].astype(np.float32)
+    return out

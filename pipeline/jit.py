@@ -1,0 +1,8 @@
+"""The one way this package compiles its loops: nopython, float32-exact (no fastmath), GLSL division
+semantics (x / 0 is inf or NaN, never an exception), cached on disk, GIL released."""
+from numba import njit
+
+
+def kernel(function):
+    """A stage loop or helper: compiled once and cached in __pycache__ beside its module."""
+    return njit(cache=True, nogil=True, error_model="numpy")(function)

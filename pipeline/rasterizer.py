@@ -1,0 +1,49 @@
+"""Triangle setup and coverage: window coordinates snapped to 8 sub-pixel bits, integer edge functions with
+llvmpipe's tie-break bias, evaluated at pixel centres (lp_setup_tri.c, lp_rast_tri_tmp.h).
+
+Pixel (px, py) is covered iff all three edge functions are > 0 at its centre. With the bias of
+`tie_break_bias`, left edges and the bottom edge (GL's y up) are inclusive: the GL fill rule for an FBO.
+"""
+import numpy as np
+
+from .jit import kernel
+
+SUBPIXEL_BITS = 8
+FIXED_ONE = 1 << SUBPIXEL_BITS
+_HALF = np.float32(0.5)
+_FIXED_ONE_F = np.float32(FIXED_ONE)
+
+
+@kernel
+def snap(window_coordinate):
+    """round_half_even(float32((x - 0.5) * 256)): pixel centres land on multiples of 256."""
+    return np.int64(np.rint((window_coordinate - _HALF) * _FIXED_ONE_F))
+
+
+@kernel
+def signed_area(x0, y0, x1, y1, x2, y2):
+    """Twice the signed area in fixed point (int64): negative for a counter-clockwise triangle."""
+    return (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1)
+
+
+@kernel
+def edge_setup(xi, yi, xj, yj):
+    """Edge from vertex i to vertex j of a clockwise (positive-area) triangle: (c, dcdx, dcdy), with the
+    value at pixel (px, py) = c - dcdx*256*px + dcdy*256*py and llvmpipe's tie-break bias folded into c."""
+    dcdx = yi - yj
+    dcdy = xi - xj
+    c = dcdx * xi - dcdy * yi
+    if dcdx < 0 or (dcdx == 0 and dcdy > 0):
+        c += 1
+    return c, dcdx, dcdy
+
+
+@kernel
+def pixel_bounds(x0, x1, x2, limit):
+    """Pixels whose centres (multiples of 256 in the snapped frame) can lie within [min, max], clamped to
+    [0, limit): conservative, since coverage itself is decided by the edge functions."""
+    low = min(x0, min(x1, x2))
+    high = max(x0, max(x1, x2))
+    first = max((low + FIXED_ONE - 1) >> SUBPIXEL_BITS, 0)
+    last = min(high >> SUBPIXEL_BITS, limit - 1)
+    return first, last

@@ -1,0 +1,53 @@
+"""The vertex stage: one compiled loop per program runs the vertex shader over every (instance, vertex)
+of a draw, reading attributes from float32/int32 arrays and writing clip positions (S, 4) and varyings
+(S, K) as flat float32 arrays. The loop is generated source (see shader_compiler), one per program."""
+import numpy as np
+
+
+def _load(variable, array, index):
+    return f"load_{variable.type}({array}, {index})" if variable.type != "bool" else f"{array}[{index}] != 0"
+
+
+def generate_loop(program):
+    shader = program.vertex
+    attributes = [v for v in shader.inputs if v.name not in ("gl_VertexID", "gl_InstanceID")]
+    arguments = ["n_slots", "n_per_instance", "vertex_ids"]
+    arguments += [f"a_{v.name}, d_{v.name}" for v in attributes]
+    arguments += [f"u_{v.name}" for v in shader.uniforms]
+    arguments += ["out_positions", "out_varyings"]
+    lines = ["@kernel", f"def run_vertex_shader({', '.join(arguments)}):"]
+    lines += [f"    {v.name} = {_load(v, 'u_' + v.name, 0)}" for v in shader.uniforms]
+    lines += [f"    width = {program.varying_width}",
+              "    for s in range(n_slots):",
+              "        gl_InstanceID = np.int32(s // n_per_instance)",
+              "        gl_VertexID = vertex_ids[s % n_per_instance]"]
+    for v in attributes:  # d_<name>: 0 = per vertex, else the instance divisor
+        lines += [f"        row = gl_VertexID if d_{v.name} == 0 else gl_InstanceID // d_{v.name}",
+                  f"        {v.name} = {_load(v, 'a_' + v.name, f'row * {v.size}')}"]
+    call = f"vertex_shader({', '.join(v.name for v in shader.inputs + shader.uniforms)})"
+    if not program.varyings:
+        lines.append(f"        store_vec4(out_positions, s * 4, {call})")
+    else:
+        lines += [f"        result = {call}", "        store_vec4(out_positions, s * 4, result[0])"]
+        for i, (v, offset) in enumerate(zip(program.varyings, program.varying_offsets.values())):
+            lines.append(f"        store_{v.type}(out_varyings, s * width + {offset}, result[{i + 1}])")
+    return "\n".join(lines) + "\n"
+
+
+def run(compiled, attributes, uniforms, vertex_ids, instances):
+    """Shade len(vertex_ids) vertices for each instance. `attributes[name]` is (array, divisor) with the
+    array already in the shader's component count; returns (positions (S, 4), varyings (S, K))."""
+    program = compiled.program
+    n_per_instance = len(vertex_ids)
+    n_slots = n_per_instance * instances
+    positions = np.empty(n_slots * 4, np.float32)
+    varyings = np.empty(n_slots * program.varying_width, np.float32)
+    arguments = [n_slots, max(n_per_instance, 1), vertex_ids.astype(np.int32)]
+    for variable in program.vertex.inputs:
+        if variable.name in ("gl_VertexID", "gl_InstanceID"):
+            continue
+        array, divisor = attributes[variable.name]
+        arguments += [np.ascontiguousarray(array).reshape(-1), divisor]
+    arguments += [uniforms[v.name] for v in program.vertex.uniforms]
+    compiled.run_vertex_shader(*arguments, positions, varyings)
+    return positions.reshape(n_slots, 4), varyings.reshape(n_slots, program.varying_width)
