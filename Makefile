@@ -1,0 +1,75 @@
+# make test / make demo do all set-up on a fresh Debian 12 machine (as root),
+# and are quick no-ops for the set-up part once it has been done.
+#
+#   1. Debian packages (only those missing; `apt-get update` only if needed):
+#        libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri   -> headless EGL + llvmpipe
+#        python3 python3-venv                          -> only to create .venv
+#   2. .venv (python3 -m venv) if missing; `pip install -r requirements.txt`
+#      whenever requirements.txt is newer than .venv/.requirements.stamp.
+#   3. run the tests / the demo comparison.
+
+SHELL := /bin/bash
+.DEFAULT_GOAL := test
+
+PYTHON ?= python3
+VENV := .venv
+VPY := $(VENV)/bin/python
+STAMP := $(VENV)/.requirements.stamp
+PYTEST_ARGS ?=
+
+# The minimal set for moderngl's headless EGL backend (glcontext dlopens
+# libEGL.so.1 and libGL.so.1, found via ctypes.util.find_library):
+#   libegl1         libEGL.so.1 (glvnd dispatcher)
+#   libegl-mesa0    Mesa's EGL vendor library (does NOT pull in the drivers)
+#   libgl1          libGL.so.1 (glvnd), which glcontext loads GL entry points from
+#   libgl1-mesa-dri swrast_dri.so, i.e. llvmpipe
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri
+
+# Compiled Numba kernels go here (`make clean` removes it).
+export NUMBA_CACHE_DIR ?= $(CURDIR)/.cache/numba
+
+SUDO := $(shell [ "$$(id -u)" = 0 ] || command -v sudo)
+
+.PHONY: test demo clean setup system-deps
+
+test: setup
+	$(VPY) -m pytest -q $(PYTEST_ARGS)
+
+demo: setup
+	$(VPY) -m pipeline compare tests/scenes/demo.py --out demo_output
+
+setup: system-deps $(STAMP)
+
+system-deps:
+	@if ! command -v dpkg-query >/dev/null 2>&1; then \
+	  echo "make: no dpkg here; install Mesa EGL/GL ($(APT_PACKAGES) on Debian) yourself" >&2; \
+	  exit 0; \
+	fi; \
+	missing=""; \
+	for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' "$$p" 2>/dev/null | grep -q 'install ok installed' \
+	    || missing="$$missing $$p"; \
+	done; \
+	if [ ! -x $(VPY) ]; then \
+	  if ! command -v $(PYTHON) >/dev/null 2>&1; then \
+	    missing="$$missing python3 python3-venv"; \
+	  elif ! $(PYTHON) -c 'import ensurepip, venv' >/dev/null 2>&1; then \
+	    missing="$$missing python3-venv"; \
+	  fi; \
+	fi; \
+	if [ -n "$$missing" ]; then \
+	  echo "make: installing Debian packages:$$missing"; \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	    --no-install-recommends $$missing; \
+	fi
+
+$(VPY): | system-deps
+	$(PYTHON) -m venv $(VENV)
+
+$(STAMP): requirements.txt | $(VPY)
+	$(VPY) -m pip install -q -r requirements.txt
+	touch $@
+
+clean:
+	rm -rf demo_output compare_output .cache

@@ -1,0 +1,37 @@
+"""`python -m pipeline SUBCOMMAND ...`: a small dispatcher.
+
+Each subcommand lives in its own module exposing
+``configure_parser(argparse.ArgumentParser)`` and ``run(args) -> int`` (the
+exit status). To add one (fuzz, bench, ...), add it to SUBCOMMANDS.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+# name -> (module, one-line help)
+SUBCOMMANDS = {
+    "compare": ("pipeline.compare", "draw a scene on the emulator and on OpenGL and compare"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m pipeline")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name, (module_name, help_text) in SUBCOMMANDS.items():
+        module = importlib.import_module(module_name)
+        p = sub.add_parser(name, help=help_text)
+        module.configure_parser(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    return int(args._run(args))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
