@@ -18,7 +18,9 @@ import ast
 import hashlib
 import importlib.util
 import inspect
+import linecache
 import os
+import re
 import sys
 import textwrap
 import types
@@ -362,4 +364,67 @@ def compile_program(program, debug=False):
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
         sys.modules[module_name] = module
+    try:
+        module.run_vertex_shader.compile(_vertex_signature(program))
+        module.run_fragment_stage.compile(_fragment_signature(program))
+    except numba.core.errors.NumbaError as error:
+        raise ShaderCompileError(_explain(error, program)) from None
     return CompiledProgram(program, module.run_vertex_shader, module.run_fragment_stage, False)
+
+
+# The stage loops' exact argument types: compiling them when the program is made reports shader errors
+# where GL does (at link time), and loads a cached build when there is one (Dispatcher.compile looks
+# in the on-disk cache first), so that a warm start compiles nothing.
+def _array(dtype, ndim=1):
+    return numba.types.Array(numba.from_dtype(np.dtype(dtype)), ndim, "C")
+
+
+def _uniform_types(variables):
+    return [_array(np.int32 if v.type in ("int", "bool") else np.float32) for v in variables]
+
+
+def _vertex_signature(program):
+    shader = program.vertex
+    arguments = [numba.types.int64, numba.types.int64, _array(np.int32)]
+    for v in shader.inputs:
+        if v.name not in VERTEX_BUILTINS:
+            arguments += [_array(np.int32 if v.type in ("int", "bool") else np.float32), numba.types.int64]
+    arguments += _uniform_types(shader.uniforms) + [_array(np.float32), _array(np.float32)]
+    return tuple(arguments)
+
+
+def _fragment_signature(program):
+    i64, boolean = numba.types.int64, numba.types.boolean
+    return tuple([_array(np.int32, 2), _array(np.float32, 2), _array(np.float32, 2), _array(np.int8)]
+                 + _uniform_types(program.fragment.uniforms)
+                 + [_array(np.uint8, 3), _array(np.uint32, 2), _array(np.bool_), i64, boolean, boolean, i64,
+                    boolean])
+
+
+_REASONS = [r"raised a specific error:\s*\n\s*(?:\w+Error: )?(.+)", r"(Untyped global name .+)",
+            r"NameError: (.+)", r"(Unknown attribute .+)", r"(No implementation of function .+)",
+            r"(Cannot unify .+)", r"(Invalid use of .+)"]
+
+
+def _explain(error, program):
+    """A Numba error, cut down to the user's file, line, source and the reason."""
+    text = str(error)
+    files = {program.vertex.function.__code__.co_filename, program.fragment.function.__code__.co_filename}
+    location = None
+    for match in re.finditer(r'File "([^"]+)", line (\d+)', text):
+        path = os.path.abspath(match.group(1))
+        if path in files:
+            location = (path, int(match.group(2)))
+            break
+    reason = next((m.group(1).strip() for m in (re.search(p, text) for p in _REASONS) if m),
+                  text.strip().splitlines()[-1] if text.strip() else type(error).__name__)
+    reason = re.sub(r"\s+", " ", reason)
+    if location is None:
+        return f"{program.vertex.function.__qualname__}/{program.fragment.function.__qualname__}: {reason}"
+    path, line = location
+    where = "in a helper function"
+    for interface in (program.vertex, program.fragment):
+        lines, first = inspect.getsourcelines(interface.function)
+        if interface.function.__code__.co_filename == path and first <= line < first + len(lines):
+            where = f"in {interface.kind} shader {interface.function.__qualname__}"
+    return f"{path}:{line}: {where}: {reason}\n    {linecache.getline(path, line).strip()}"
