@@ -20,19 +20,20 @@ PLANES = np.array([[-1, 0, 0, 1], [1, 0, 0, 1], [0, -1, 0, 1], [0, 1, 0, 1], [0,
 
 @kernel
 def outcode(x, y, z, w):
-    """Which planes the vertex is outside of (draw_llvm.c generate_clipmask: x > w, x + w < 0, ...)."""
+    """Which planes the vertex is outside of (draw_llvm.c generate_clipmask: x > w, x + w < 0, ...). The
+    compares are unordered, as LLVM's there: a NaN coordinate is outside every plane."""
     code = 0
-    if x > w:
+    if not x <= w:
         code |= 1
-    if x + w < 0:
+    if not x + w >= 0:
         code |= 2
-    if y > w:
+    if not y <= w:
         code |= 4
-    if y + w < 0:
+    if not y + w >= 0:
         code |= 8
-    if z + w < 0:
+    if not z + w >= 0:
         code |= 16
-    if z > w:
+    if not z <= w:
         code |= 32
     return code
 

@@ -337,8 +337,7 @@ class Framebuffer:
             if self.depth_attachment is None:
                 raise Error("read: the framebuffer has no depth attachment")
             z24 = self.depth_attachment.array[y:y + h, x:x + w]
-            pixels = (z24.astype(np.float64) / depth_test.DEPTH_MAX).astype(np.float32)[..., None]
-            components = 1
+            pixels = depth_test.to_float(z24)[..., None]
             if dtype != "f4":
                 raise Error("read: depth is read with dtype='f4'")
         else:

@@ -15,13 +15,23 @@ _ONE = np.float32(1.0)
 
 @kernel
 def to_z24(z):
-    z = min(max(z, _ZERO), _ONE)  # min/max order: a NaN z ends as 0 ... see tests/test_depth
+    if not z > _ZERO:  # also NaN
+        z = _ZERO
+    elif z > _ONE:
+        z = _ONE
     return np.uint32(np.rint(z * _DEPTH_MAX_F))
 
 
 def clear_value(depth: float) -> int:
-    """glClear's depth: lrint(depth * 0xffffff) computed in double (util_pack_z)."""
-    return int(np.rint(min(max(float(depth), 0.0), 1.0) * DEPTH_MAX))
+    """glClear's depth: moderngl passes a float32; util_pack_z gives z >= 1 ? 0xffffff : lrint(z * 0xffffff)
+    in double."""
+    z = float(np.float32(depth))
+    return DEPTH_MAX if z >= 1.0 else int(np.rint(max(z, 0.0) * DEPTH_MAX))
+
+
+def to_float(z24):
+    """Depth read back as float: (float)(z * (1.0 / 0xffffff)) in double (u_format_zs.c)."""
+    return (z24.astype(np.float64) * (1.0 / DEPTH_MAX)).astype(np.float32)
 
 
 @kernel

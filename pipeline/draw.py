@@ -76,6 +76,6 @@ def draw_triangles(compiled, bindings, uniforms, sequence, mode, instances, colo
     positions, varyings = vertex_stage.run(compiled, attributes, uniforms, vertex_ids, instances)
     positions, varyings, computed_in_c, triangles = clipping.clip_triangles(
         positions, varyings, triangles, program.interpolation_modes)
-    scale, translate = viewport.viewport_transform_constants(view)
+    scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
     window = viewport.to_window(positions, computed_in_c, scale, translate)
     fragment_stage.run(compiled, triangles, window, varyings, uniforms, color, depth, state)

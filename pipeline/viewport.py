@@ -11,6 +11,18 @@ from .jit import kernel
 from .glsl import fma
 
 
+MAX_VIEWPORT_SIZE = 16384         # llvmpipe's limit (PIPE_CAP / main/viewport.c clamp_viewport)
+VIEWPORT_BOUNDS = (-32768, 32767)
+
+
+def clamp_viewport(viewport):
+    """glViewport's clamping (main/viewport.c): size to [0, 16384], origin to [-32768, 32767]."""
+    x, y, width, height = viewport
+    low, high = VIEWPORT_BOUNDS
+    return (min(max(x, low), high), min(max(y, low), high),
+            min(max(width, 0), MAX_VIEWPORT_SIZE), min(max(height, 0), MAX_VIEWPORT_SIZE))
+
+
 def viewport_transform_constants(viewport, depth_range=(0.0, 1.0)):
     """(scale, translate) float32 triples for a viewport (x, y, width, height), as st_atom_viewport.c
     computes them in float: scale = width * 0.5, translate = x + width * 0.5."""

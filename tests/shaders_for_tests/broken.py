@@ -1,0 +1,23 @@
+"""Shaders that must fail to compile, each with a known line (the tests read the line numbers)."""
+from pipeline.glsl import *
+
+
+def vertex(in_pos: vec3, *, mvp: mat4) -> {"v_color": vec3}:
+    return mvp * vec4(in_pos, 1.0), in_pos
+
+
+def fragment_adds_vec3_to_vec4(v_color: vec3) -> vec4:
+    mixed = v_color + vec4(1.0)  # line 10: sizes differ
+    return vec4(mixed.xyz, 1.0)
+
+
+def fragment_unknown_swizzle(v_color: vec3) -> vec4:
+    return vec4(v_color.xyq, 1.0)  # line 15: no such component
+
+
+def fragment_reads_unknown_varying(v_normal: vec3) -> vec4:
+    return vec4(v_normal, 1.0)
+
+
+def fragment_without_annotation(v_color) -> vec4:
+    return vec4(v_color, 1.0)

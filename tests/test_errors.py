@@ -1,0 +1,140 @@
+"""Bad input gets a clear exception that names the problem; nothing crashes or writes garbage."""
+import numpy as np
+import pytest
+
+import pipeline
+import shaders.color as color
+from pipeline import ShaderCompileError
+from tests.shaders_for_tests import broken
+
+BROKEN_FILE = broken.__file__
+
+
+@pytest.fixture
+def ctx():
+    return pipeline.create_context()
+
+
+@pytest.fixture
+def prog(ctx):
+    return ctx.program(vertex_shader=color.vertex, fragment_shader=color.fragment)
+
+
+def triangle_buffer(ctx, n=3):
+    return ctx.buffer(np.zeros((n, 6), "f4"))
+
+
+def test_attribute_without_buffer(ctx, prog):
+    vbo = ctx.buffer(np.zeros((3, 3), "f4"))
+    with pytest.raises(pipeline.Error, match="in_color"):
+        ctx.vertex_array(prog, [(vbo, "3f", "in_pos")])
+
+
+def test_buffer_for_unknown_attribute(ctx, prog):
+    with pytest.raises(pipeline.Error, match="in_normal"):
+        ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f 3f", "in_pos", "in_color", "in_normal")])
+
+
+def test_format_does_not_divide_buffer(ctx, prog):
+    vbo = ctx.buffer(np.zeros(17, "f4"))
+    with pytest.raises(pipeline.Error, match="not a whole number"):
+        ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")])
+
+
+def test_format_names_count_mismatch(ctx, prog):
+    with pytest.raises(pipeline.Error, match="2 attributes but 1 names"):
+        ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f", "in_pos")])
+
+
+def test_bad_format_string(ctx, prog):
+    with pytest.raises(pipeline.Error, match="3q"):
+        ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3q", "in_pos", "in_color")])
+
+
+def test_index_outside_vertex_buffer(ctx, prog):
+    ibo = ctx.buffer(np.array([0, 1, 3], "i4"))
+    vao = ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f", "in_pos", "in_color")], index_buffer=ibo)
+    fbo = ctx.simple_framebuffer((4, 4))
+    fbo.use()
+    with pytest.raises(pipeline.Error, match="vertex 3"):
+        vao.render()
+
+
+def test_too_many_vertices(ctx, prog):
+    vao = ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f", "in_pos", "in_color")])
+    ctx.simple_framebuffer((4, 4)).use()
+    with pytest.raises(pipeline.Error, match="holds only 3"):
+        vao.render(vertices=6)
+    with pytest.raises(pipeline.Error, match="index buffer|holds only 3"):
+        vao.render(vertices=3, first=1)
+
+
+def test_missing_uniform(prog):
+    with pytest.raises(KeyError, match="light_dir"):
+        prog["light_dir"]
+
+
+def test_uniform_wrong_size(prog):
+    with pytest.raises(pipeline.Error, match="64 bytes, got 48"):
+        prog["mvp"].write(np.zeros(12, "f4").tobytes())
+    with pytest.raises(pipeline.Error, match="16 values"):
+        prog["mvp"].value = (1.0, 2.0)
+
+
+def test_uniform_value_round_trip(prog):
+    prog["mvp"].value = tuple(range(16))
+    assert prog["mvp"].value == tuple(float(v) for v in range(16))
+
+
+def test_framebuffer_attachment_sizes_differ(ctx):
+    with pytest.raises(pipeline.Error, match="sizes differ"):
+        ctx.framebuffer(color_attachments=[ctx.renderbuffer((8, 8))], depth_attachment=ctx.depth_renderbuffer((8, 9)))
+
+
+def test_render_without_framebuffer(ctx, prog):
+    vao = ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f", "in_pos", "in_color")])
+    with pytest.raises(pipeline.Error, match="no framebuffer"):
+        vao.render()
+
+
+def test_depth_func_names(ctx):
+    with pytest.raises(pipeline.Error, match="depth_func"):
+        ctx.depth_func = "<<"
+
+
+@pytest.mark.parametrize("fragment, line, reason", [
+    ("fragment_adds_vec3_to_vec4", 10, "vec3 \\+ vec4"),
+    ("fragment_unknown_swizzle", 15, "xyq"),
+])
+def test_shader_compile_error_names_file_and_line(ctx, fragment, line, reason):
+    with pytest.raises(ShaderCompileError, match=reason) as error:
+        ctx.program(vertex_shader=broken.vertex, fragment_shader=getattr(broken, fragment))
+    assert f"{BROKEN_FILE}:{line}:" in str(error.value)
+    assert "Failed in nopython mode" not in str(error.value)
+
+
+def test_link_error_unknown_varying(ctx):
+    with pytest.raises(ShaderCompileError, match="v_normal"):
+        ctx.program(vertex_shader=broken.vertex, fragment_shader=broken.fragment_reads_unknown_varying)
+
+
+def test_missing_annotation(ctx):
+    with pytest.raises(ShaderCompileError, match="v_color.*annotation"):
+        ctx.program(vertex_shader=broken.vertex, fragment_shader=broken.fragment_without_annotation)
+
+
+def test_glsl_source_given_to_emulator(ctx):
+    with pytest.raises(ShaderCompileError, match="Python function"):
+        ctx.program(vertex_shader="#version 330\nvoid main(){}", fragment_shader=color.fragment)
+
+
+def test_failed_draw_leaves_framebuffer_unchanged(ctx, prog):
+    fbo = ctx.simple_framebuffer((4, 4))
+    fbo.use()
+    fbo.clear(0.25, 0.5, 0.75, 1.0)
+    before = fbo.read(components=4)
+    ibo = ctx.buffer(np.array([0, 1, 7], "i4"))
+    vao = ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f", "in_pos", "in_color")], index_buffer=ibo)
+    with pytest.raises(pipeline.Error):
+        vao.render()
+    assert fbo.read(components=4) == before
