@@ -1,0 +1,51 @@
+"""debug=True runs the shaders and the stage loops as plain Python: the same bytes as the compiled
+pipeline (and so as llvmpipe), slowly, with the user's own functions on the stack."""
+import numpy as np
+
+import pipeline
+from pipeline.glsl import vec3, vec4
+from pipeline.dialect import discard
+
+
+def vertex(in_pos: vec3, in_color: vec3) -> {"v_color": vec3}:
+    return vec4(in_pos, 1.0), in_color
+
+
+def fragment(v_color: vec3, gl_FragCoord: vec4) -> vec4:
+    if gl_FragCoord.x < 4.0:
+        discard()
+    return vec4(v_color * 0.5 + 0.25, 1.0)
+
+
+def render(ctx):
+    rng = np.random.default_rng(7)
+    data = np.concatenate([rng.uniform(-1.2, 1.2, (12, 2)), rng.uniform(-1, 1, (12, 1)), rng.random((12, 3))], 1)
+    prog = ctx.program(vertex_shader=vertex, fragment_shader=fragment)
+    vao = ctx.vertex_array(prog, [(ctx.buffer(data.astype("f4")), "3f 3f", "in_pos", "in_color")])
+    fbo = ctx.simple_framebuffer((16, 12))
+    fbo.use()
+    fbo.clear(0.1, 0.2, 0.3, 1.0)
+    ctx.enable(pipeline.DEPTH_TEST)
+    vao.render()
+    return fbo.read(components=4)
+
+
+def test_debug_mode_matches_compiled():
+    compiled = render(pipeline.create_context())
+    debugged = render(pipeline.create_context(debug=True))
+    assert debugged == compiled
+    pixels = np.frombuffer(compiled, np.uint8).reshape(12, 16, 4)
+    assert (pixels[:, :4] == [26, 51, 76, 255]).all()  # discarded: the clear colour stays
+
+
+def test_debug_mode_calls_the_users_function(monkeypatch):
+    calls = []
+    original = fragment
+
+    def spy(v_color: vec3, gl_FragCoord: vec4) -> vec4:
+        calls.append(gl_FragCoord)
+        return original(v_color, gl_FragCoord)
+
+    monkeypatch.setitem(globals(), "fragment", spy)
+    render(pipeline.create_context(debug=True))
+    assert calls and all(isinstance(c, vec4) for c in calls)
