@@ -13,6 +13,7 @@ output_merge.py; this module writes the loop that calls them around the program'
 import numpy as np
 
 from .clipping import FLAT, SMOOTH
+from .vertex_stage import load_expression
 
 LOOP = '''
 @kernel
@@ -106,7 +107,7 @@ def run_fragment_stage(triangles, window, varyings, modes, {uniform_arguments}co
 def generate_loop(program):
     shader = program.fragment
     offsets = program.varying_offsets
-    loads = [f"    {v.name} = load_{v.type}(u_{v.name}, 0)" for v in shader.uniforms]
+    loads = [f"    {v.name} = {load_expression(v, 'u_' + v.name, 0)}" for v in shader.uniforms]
     inputs = [f"                        {v.name} = load_{v.type}(values, {offsets[v.name]})"
               for v in shader.inputs if v.name in offsets]
     return LOOP.format(

@@ -7,7 +7,7 @@ vertices and multiplied by the reciprocal of the interpolated 1/w per pixel.
 """
 import numpy as np
 
-from .glsl import fma
+from .glsl import fused_multiply_add as fma
 from .jit import kernel
 
 _HALF = np.float32(0.5)

@@ -4,7 +4,8 @@ of a draw, reading attributes from float32/int32 arrays and writing clip positio
 import numpy as np
 
 
-def _load(variable, array, index):
+def load_expression(variable, array, index):
+    """Source that reads one shader input of the variable's type from a flat array (bools are int32)."""
     return f"load_{variable.type}({array}, {index})" if variable.type != "bool" else f"{array}[{index}] != 0"
 
 
@@ -16,14 +17,14 @@ def generate_loop(program):
     arguments += [f"u_{v.name}" for v in shader.uniforms]
     arguments += ["out_positions", "out_varyings"]
     lines = ["@kernel", f"def run_vertex_shader({', '.join(arguments)}):"]
-    lines += [f"    {v.name} = {_load(v, 'u_' + v.name, 0)}" for v in shader.uniforms]
+    lines += [f"    {v.name} = {load_expression(v, 'u_' + v.name, 0)}" for v in shader.uniforms]
     lines += [f"    width = {program.varying_width}",
               "    for s in range(n_slots):",
               "        gl_InstanceID = np.int32(s // n_per_instance)",
               "        gl_VertexID = vertex_ids[s % n_per_instance]"]
     for v in attributes:  # d_<name>: 0 = per vertex, else the instance divisor
         lines += [f"        row = gl_VertexID if d_{v.name} == 0 else gl_InstanceID // d_{v.name}",
-                  f"        {v.name} = {_load(v, 'a_' + v.name, f'row * {v.size}')}"]
+                  f"        {v.name} = {load_expression(v, 'a_' + v.name, f'row * {v.size}')}"]
     call = f"vertex_shader({', '.join(v.name for v in shader.inputs + shader.uniforms)})"
     if not program.varyings:
         lines.append(f"        store_vec4(out_positions, s * 4, {call})")

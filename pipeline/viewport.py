@@ -8,7 +8,7 @@ every step rounded to float32 (draw_pipe_clip.c interp).
 import numpy as np
 from .jit import kernel
 
-from .glsl import fma
+from .glsl import fused_multiply_add as fma
 
 
 MAX_VIEWPORT_SIZE = 16384         # llvmpipe's limit (PIPE_CAP / main/viewport.c clamp_viewport)

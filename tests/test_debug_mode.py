@@ -3,8 +3,8 @@ pipeline (and so as llvmpipe), slowly, with the user's own functions on the stac
 import numpy as np
 
 import pipeline
-from pipeline.glsl import vec3, vec4
-from pipeline.dialect import discard
+from pipeline.glsl import discard, vec3, vec4
+
 
 
 def vertex(in_pos: vec3, in_color: vec3) -> {"v_color": vec3}:
