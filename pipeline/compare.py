@@ -207,7 +207,7 @@ def _run_all(args) -> int:
     folder = Path(args.all)
     if not folder.is_dir():
         return _error(f"not a folder: {folder}")
-    scenes = sorted(p for p in folder.glob("*.py") if not p.name.startswith("__"))
+    scenes = sorted(p for p in folder.glob("*.py") if not p.name.startswith("_"))
     if not scenes:
         return _error(f"no scene files (*.py) in {folder}")
     rows, worst = [], 0
