@@ -244,6 +244,17 @@ class VertexArray:
         pass
 
 
+def detect_format(program, names):
+    """The tightly packed format of the named attributes, as moderngl.detect_format: vec3 -> '3f', int -> 'i'."""
+    parts = []
+    for name in names:
+        attribute = program[name]
+        if not isinstance(attribute, Attribute):
+            raise Error(f"vertex_array: {name!r} is a uniform, not an attribute")
+        parts.append(f"{attribute.dimension if attribute.dimension > 1 else ''}{attribute.shape}")
+    return " ".join(parts)
+
+
 class Renderbuffer:
     def __init__(self, ctx, size, components=4, samples=0, dtype="f1", depth=False):
         width, height = size
@@ -417,10 +428,20 @@ class Context:
             raise Error("program: only vertex and fragment shaders are supported")
         return Program(self, vertex_shader, fragment_shader)
 
-    def vertex_array(self, program, content, index_buffer=None, index_element_size=4, *args, mode=None,
-                     skip_errors=False):
-        if isinstance(content, Buffer):  # moderngl's short form: vertex_array(program, buffer, *attributes)
-            raise Error("vertex_array(program, buffer, ...) needs a format; use [(buffer, format, *names)]")
+    def vertex_array(self, *args, **kwargs):
+        """vertex_array(program, content, index_buffer=None, index_element_size=4, *, mode=None), or
+        moderngl's short form vertex_array(program, buffer, *attribute_names, index_buffer=None, ...)."""
+        if len(args) > 2 and isinstance(args[1], Buffer):
+            return self.simple_vertex_array(*args, **kwargs)
+        return self._vertex_array(*args, **kwargs)
+
+    def _vertex_array(self, program, content, index_buffer=None, index_element_size=4, *, skip_errors=False,
+                      mode=None):
+        return VertexArray(self, program, content, index_buffer, index_element_size, mode)
+
+    def simple_vertex_array(self, program, buffer, *attributes, index_buffer=None, index_element_size=4,
+                            mode=None):
+        content = [(buffer, detect_format(program, attributes), *attributes)]
         return VertexArray(self, program, content, index_buffer, index_element_size, mode)
 
     def renderbuffer(self, size, components=4, *, samples=0, dtype="f1"):

@@ -138,3 +138,9 @@ def test_failed_draw_leaves_framebuffer_unchanged(ctx, prog):
     with pytest.raises(pipeline.Error):
         vao.render()
     assert fbo.read(components=4) == before
+
+
+def test_vertex_array_short_form_detects_the_format(ctx, prog):
+    vao = ctx.vertex_array(prog, triangle_buffer(ctx), "in_pos", "in_color")
+    assert vao.vertices == 3
+    assert vao._bindings["in_color"].field.offset == 12
