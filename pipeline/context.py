@@ -1,7 +1,6 @@
 """The moderngl-compatible API: the subset of moderngl 5.13's Context, Buffer, Program, Uniform,
 VertexArray, Renderbuffer and Framebuffer that the emulator implements, with the same names, arguments,
 defaults and behaviour, so a scene written for moderngl runs unchanged."""
-import struct
 from dataclasses import dataclass
 
 import numpy as np
@@ -134,11 +133,8 @@ class Attribute:
 class Program:
     def __init__(self, ctx, vertex_shader, fragment_shader):
         self.ctx = ctx
-        try:
-            linked = shader_compiler.link(vertex_shader, fragment_shader)
-            self._compiled = shader_compiler.compile_program(linked, debug=ctx.debug)
-        except shader_compiler.ShaderCompileError:
-            raise
+        linked = shader_compiler.link(vertex_shader, fragment_shader)
+        self._compiled = shader_compiler.compile_program(linked, debug=ctx.debug)
         self._linked = linked
         self._uniform_storage = {
             name: np.zeros(v.size, np.int32 if v.type in ("int", "bool") else np.float32)

@@ -10,9 +10,6 @@ triangle, coverage per pixel, then the fragment shader and the per-fragment oper
 The generic parts are the functions of rasterizer.py, culling.py, interpolation.py, depth_test.py and
 output_merge.py; this module writes the loop that calls them around the program's fragment shader.
 """
-import numpy as np
-
-from .clipping import FLAT, SMOOTH
 from .vertex_stage import load_expression
 
 LOOP = '''
