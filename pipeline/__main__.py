@@ -14,6 +14,7 @@ import sys
 # name -> (module, one-line help)
 SUBCOMMANDS = {
     "compare": ("pipeline.compare", "draw a scene on the emulator and on OpenGL and compare"),
+    "fuzz": ("pipeline.fuzz", "draw random scenes on both and shrink any that differ"),
 }
 
 
