@@ -121,12 +121,20 @@ def clip_polygon(poly, origin, n, mask, scratch, scratch_origin, modes):
 
 
 @kernel
-def clip_triangles(positions, varyings, triangles, modes):
-    """Clip every triangle. Returns (positions, varyings, computed_in_c, triangles) of the clipped draw."""
-    n_vertices, n_varyings = varyings.shape
-    codes = np.empty(n_vertices, np.int32)
-    for v in range(n_vertices):
+def outcodes(positions):
+    codes = np.empty(positions.shape[0], np.int32)
+    for v in range(positions.shape[0]):
         codes[v] = outcode(positions[v, 0], positions[v, 1], positions[v, 2], positions[v, 3])
+    return codes
+
+
+@kernel
+def clip_triangles(positions, varyings, triangles, through_pipeline, modes):
+    """Clip every triangle. Returns (positions, varyings, computed_in_c, triangles, through_pipeline) of the
+    clipped draw; through_pipeline marks the triangles that Mesa sends through its draw pipeline (see
+    primitive_assembly.segments), which the clipper's own output always is."""
+    n_vertices, n_varyings = varyings.shape
+    codes = outcodes(positions)
     n_clipped = 0
     for t in range(triangles.shape[0]):
         a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
@@ -141,6 +149,7 @@ def clip_triangles(positions, varyings, triangles, modes):
     out_positions[:n_vertices] = positions
     out_varyings[:n_vertices] = varyings
     out_triangles = np.empty((triangles.shape[0] + n_clipped * (MAX_POLYGON - 3), 3), np.int32)
+    out_through_pipeline = np.empty(out_triangles.shape[0], np.bool_)
 
     poly = np.empty((MAX_POLYGON + 1, width), np.float32)
     scratch = np.empty((MAX_POLYGON + 1, width), np.float32)
@@ -156,6 +165,7 @@ def clip_triangles(positions, varyings, triangles, modes):
             out_triangles[n_out, 0] = a
             out_triangles[n_out, 1] = b
             out_triangles[n_out, 2] = c
+            out_through_pipeline[n_out] = through_pipeline[t]
             n_out += 1
             continue
         if codes[a] & codes[b] & codes[c]:
@@ -192,6 +202,7 @@ def clip_triangles(positions, varyings, triangles, modes):
             out_triangles[n_out, 0] = indices[i - 1]
             out_triangles[n_out, 1] = indices[i]
             out_triangles[n_out, 2] = indices[0]
+            out_through_pipeline[n_out] = True
             n_out += 1
     return (out_positions[:n_out_vertices], out_varyings[:n_out_vertices], computed_in_c[:n_out_vertices],
-            out_triangles[:n_out])
+            out_triangles[:n_out], out_through_pipeline[:n_out])

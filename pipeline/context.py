@@ -489,7 +489,8 @@ class Context:
         try:
             sequence = vertex_sequence(index_data, vao.index_element_size, first, vertices)
             draw_triangles(program._compiled, vao._bindings, program._uniform_storage, sequence, mode, instances,
-                           fbo.color_attachments[0].array, depth, fbo.viewport, state)
+                           fbo.color_attachments[0].array, depth, fbo.viewport, state,
+                           indexed=index_data is not None, element_size=vao.index_element_size)
         except DrawError as error:
             raise Error(f"render: {error}") from None
 

@@ -63,19 +63,32 @@ def fetch_attributes(program, bindings, vertex_ids, instances):
     return attributes
 
 
-def draw_triangles(compiled, bindings, uniforms, sequence, mode, instances, color, depth, view, state):
+def draw_triangles(compiled, bindings, uniforms, sequence, mode, instances, color, depth, view, state, indexed,
+                   element_size):
     """Draw `instances` copies of the triangles over the vertex `sequence` into the colour and depth arrays."""
     program = compiled.program
     if len(sequence) and sequence.min() < 0:
         raise DrawError("negative vertex index")
-    vertex_ids, slots = np.unique(sequence, return_inverse=True)
+    per_instance = any(b.format.divisor for b in bindings.values())
+    segment_of_triangle, fetched = primitive_assembly.segments(mode, sequence, indexed, element_size, per_instance)
+    vertex_ids = np.unique(np.concatenate([sequence, *fetched]))
+    slots = np.searchsorted(vertex_ids, sequence)
     triangles = primitive_assembly.assemble(mode, len(sequence), instances, len(vertex_ids), slots)
     if len(triangles) == 0:
         return
     attributes = fetch_attributes(program, bindings, vertex_ids, instances)
     positions, varyings = vertex_stage.run(compiled, attributes, uniforms, vertex_ids, instances)
-    positions, varyings, computed_in_c, triangles = clipping.clip_triangles(
-        positions, varyings, triangles, program.interpolation_modes)
+    through_pipeline = _segments_clipped(positions, vertex_ids, fetched, instances)[
+        np.repeat(np.arange(instances), len(segment_of_triangle)) * len(fetched) + np.tile(segment_of_triangle, instances)]
+    positions, varyings, computed_in_c, triangles, through_pipeline = clipping.clip_triangles(
+        positions, varyings, triangles, through_pipeline, program.interpolation_modes)
     scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
     window = viewport.to_window(positions, computed_in_c, scale, translate)
-    fragment_stage.run(compiled, triangles, window, varyings, uniforms, color, depth, state)
+    fragment_stage.run(compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state)
+
+
+def _segments_clipped(positions, vertex_ids, fetched, instances):
+    """Per (instance, segment): did the segment fetch a vertex outside a clip plane? (flat index)"""
+    codes = clipping.outcodes(positions).reshape(instances, len(vertex_ids))
+    return np.array([[codes[i, np.searchsorted(vertex_ids, ids)].any() for ids in fetched]
+                     for i in range(instances)]).reshape(-1)

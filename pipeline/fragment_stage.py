@@ -14,7 +14,7 @@ from .vertex_stage import load_expression
 
 LOOP = '''
 @kernel
-def run_fragment_stage(triangles, window, varyings, modes, {uniform_arguments}color, depth, color_mask,
+def run_fragment_stage(triangles, through_pipeline, window, varyings, modes, {uniform_arguments}color, depth, color_mask,
                        cull_mode, front_is_ccw, depth_test, depth_function, depth_write):
 {uniform_loads}
     height, width = color.shape[0], color.shape[1]
@@ -32,6 +32,10 @@ def run_fragment_stage(triangles, window, varyings, modes, {uniform_arguments}co
             for c in range(4):
                 finite = finite and np.isfinite(window[i, c])
         if not finite:
+            continue
+        if cull_mode != 0 and through_pipeline[t] and draw_stage_culls(
+                window[i0, 0], window[i0, 1], window[i1, 0], window[i1, 1], window[i2, 0], window[i2, 1],
+                cull_mode, front_is_ccw):
             continue
         sx0, sy0 = snap(window[i0, 0]), snap(window[i0, 1])
         sx1, sy1 = snap(window[i1, 0]), snap(window[i1, 1])
@@ -115,10 +119,10 @@ def generate_loop(program):
     )
 
 
-def run(compiled, triangles, window, varyings, uniforms, color, depth, state):
+def run(compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state):
     program = compiled.program
     compiled.run_fragment_stage(
-        triangles, window, varyings, program.interpolation_modes,
+        triangles, through_pipeline, window, varyings, program.interpolation_modes,
         *[uniforms[v.name] for v in program.fragment.uniforms],
         color, depth, state.color_mask, state.cull_mode, state.front_is_ccw, state.depth_test,
         state.depth_function, state.depth_write)

@@ -295,9 +295,9 @@ def describe_difference(emulated, expected):
     colour = np.abs(colour_e.astype(int) - colour_r.astype(int)).max(axis=2)
     depth = depth_e.view(np.uint32) != depth_r.view(np.uint32)
     y, x = np.unravel_index(np.argmax(colour + depth * 256), colour.shape)
-    return (f"pixel ({x}, {y}): emulator {tuple(colour_e[y, x])} depth {depth_e[y, x]!r}, "
-            f"OpenGL {tuple(colour_r[y, x])} depth {depth_r[y, x]!r}; {int((colour > 0).sum())} colour and "
-            f"{int(depth.sum())} depth values differ")
+    return (f"pixel ({x}, {y}): emulator {tuple(colour_e[y, x].tolist())} depth {float(depth_e[y, x])}, "
+            f"OpenGL {tuple(colour_r[y, x].tolist())} depth {float(depth_r[y, x])}; {int((colour > 0).sum())} "
+            f"colour and {int(depth.sum())} depth values differ")
 
 
 def write_scene(case, kind, where, path):

@@ -45,6 +45,19 @@ def test_fan_and_list():
     assert primitive_assembly.triangle_order(primitive_assembly.TRIANGLES, 7).tolist() == [[0, 1, 2], [3, 4, 5]]
 
 
+def test_segments_follow_mesa_vsplit():
+    # non-indexed lists: 4095-vertex segments; strips: 4096 with two vertices rolled back
+    segment, fetched = primitive_assembly.segments(primitive_assembly.TRIANGLES, np.arange(9000), False, 4, False)
+    assert segment[[0, 1364, 1365, 2999]].tolist() == [0, 0, 1, 2] and [len(f) for f in fetched] == [4095, 4095, 810]
+    segment, fetched = primitive_assembly.segments(primitive_assembly.TRIANGLE_STRIP, np.arange(5000), False, 4,
+                                                   False)
+    assert segment[[0, 4093, 4094]].tolist() == [0, 0, 1] and fetched[1].tolist() == list(range(4094, 5000))
+    # an indexed draw whose index range is no wider than its count fetches the whole range at once
+    segment, fetched = primitive_assembly.segments(primitive_assembly.TRIANGLES, np.array([4, 2, 6, 6, 2, 3]), True,
+                                                   4, False)
+    assert segment.tolist() == [0, 0] and fetched[0].tolist() == [2, 3, 4, 5, 6]
+
+
 def test_assemble_instances_offset_into_shaded_vertices():
     slots = np.array([0, 1, 2, 1], np.int64)  # an index buffer 5, 7, 9, 7 -> shaded vertices 0..2
     tris = primitive_assembly.assemble(primitive_assembly.TRIANGLE_STRIP, 4, 2, 3, slots)
@@ -135,29 +148,32 @@ def test_unorm8_rounding():
 def test_clip_triangle_against_right_plane():
     positions = np.array([[0, 0, 0, 1], [2, 0, 0, 1], [0, 1, 0, 1]], np.float32)
     colours = np.array([[0.0], [1.0], [0.5]], np.float32)
-    out_pos, out_var, in_c, tris = clipping.clip_triangles(positions, colours, np.array([[0, 1, 2]], np.int32),
-                                                           np.zeros(1, np.int8))
+    out_pos, out_var, in_c, tris, through = clipping.clip_triangles(
+        positions, colours, np.array([[0, 1, 2]], np.int32), np.zeros(1, np.bool_), np.zeros(1, np.int8))
     # x = w cuts edge v0-v1 at a = (1, 0) and edge v1-v2 at b = (1, 0.5): the quad (v0, a, b, v2) is
     # fanned as (p[i-1], p[i], p[0]): (a, b, v0), (b, v2, v0)
     assert out_pos[3:].tolist() == [[1, 0, 0, 1], [1, 0.5, 0, 1]]
     assert out_var[3:, 0].tolist() == [0.5, 0.75]
     assert in_c.tolist() == [False, False, False, True, True]
     assert tris.tolist() == [[3, 4, 0], [4, 2, 0]]
+    assert through.tolist() == [True, True]  # the clipper's output went through Mesa's draw pipeline
 
 
 def test_clip_rejects_and_accepts_trivially():
     positions = np.array([[2, 0, 0, 1], [3, 0, 0, 1], [2, 1, 0, 1], [0, 0, 0, 1], [0.5, 0, 0, 1], [0, 0.5, 0, 1]],
                          np.float32)
-    _, _, _, tris = clipping.clip_triangles(positions, np.zeros((6, 0), np.float32),
-                                            np.array([[0, 1, 2], [3, 4, 5]], np.int32), np.zeros(0, np.int8))
+    _, _, _, tris, _ = clipping.clip_triangles(positions, np.zeros((6, 0), np.float32),
+                                               np.array([[0, 1, 2], [3, 4, 5]], np.int32), np.zeros(2, np.bool_),
+                                               np.zeros(0, np.int8))
     assert tris.tolist() == [[3, 4, 5]]
 
 
 def test_clip_behind_the_eye():
     # One vertex with w < 0 (behind the camera): the near plane z >= -w cuts both edges leaving it.
     positions = np.array([[0, 0, 0.5, 1], [0.5, 0, 0.5, 1], [0, 0, -2, -1]], np.float32)
-    out_pos, _, _, tris = clipping.clip_triangles(positions, np.zeros((3, 0), np.float32),
-                                                  np.array([[0, 1, 2]], np.int32), np.zeros(0, np.int8))
+    out_pos, _, _, tris, _ = clipping.clip_triangles(positions, np.zeros((3, 0), np.float32),
+                                                     np.array([[0, 1, 2]], np.int32), np.zeros(1, np.bool_),
+                                                     np.zeros(0, np.int8))
     assert len(tris) == 2
     new = out_pos[3:]
     assert np.allclose(new[:, 2] + new[:, 3], 0, atol=1e-6)  # on the near plane
