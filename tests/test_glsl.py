@@ -192,8 +192,10 @@ def _shader_a(p, q, s, m4, m3):
     c = clamp(q.xyz * 1.5, 0.0, 1.0)
     h = normalize(n + c)
     d = max(dot(n, h), 0.0)
-    spec = pow(d, 16.0) + exp2(s) + exp(s * 0.1) + log2(abs(s) + 1.0) + log(abs(s) + 2.0)
-    t = sin(s) + cos(s) + tan(s * 0.1) + atan(s) + atan(s, 2.0) + asin(s * 0.01) + acos(s * 0.01)
+    spec = pow(d, 16.0) + exp2(s) + exp(s * _C01) + log2(abs(s) + 1.0) + log(abs(s) + 2.0)
+    # scalar float32 * Python-float literal rounds differently in the two modes (Numba
+    # multiplies in float64), so scalar factors are float32 constants here
+    t = sin(s) + cos(s) + tan(s * _C01) + atan(s) + atan(s, 2.0) + asin(s * _C001) + acos(s * _C001)
     w = mix(c, n, 0.25) + mix(c, n, c) + step(0.5, c) + smoothstep(0.0, 1.0, c) + fract(n * 3.0)
     w = w + mod(n, 0.3) + sign(n) + floor(n * 4.0) + ceil(n) + trunc(n * 2.0) + round(n * 3.0)
     w = w + reflect(n, h) + refract(n, h, 0.9) + faceforward(n, c, h) + cross(n, c) + sqrt(abs(n))
@@ -216,6 +218,7 @@ def test_python_vs_compiled_random():
 
 
 _C01 = f32(0.1)
+_C001 = f32(0.01)
 
 
 def test_scalar_builtins_python_vs_compiled():
@@ -395,3 +398,72 @@ def test_against_llvmpipe(k):
     for r in range(0, W * H, 997):       # Python mode agrees too
         py = fn(*[vec4(*X[j, r]) for j in range(5)])
         assert (bits(tuple(py)) == bits(out[r])).all()
+
+
+# ----------------------------------------------------- llvmpipe transcendentals
+# Ports of gallivm / NIR code (notes/glsl-arithmetic.md): every one must be bit-exact, on
+# ordinary ranges and on random float32 bit patterns (denormals -> DAZ, inf, NaN, huge).
+_SPECIAL = np.array([0.0, -0.0, 1e-45, -1e-45, 1e-40, -1e-40, 1.17549435e-38, -1.17549435e-38,
+                     3.4028235e38, -3.4028235e38, np.inf, -np.inf, np.nan, -np.nan, 1.0, -1.0,
+                     0.5, 2.0, 1.6866e9, 1.6867e9, 1e20, -1e20, 0.7853982, 2147483520.0,
+                     128.0, -127.0, -126.99999, 0.99, 1.01], np.float32)
+
+
+def _transc_inputs(rng, lo, hi, logu):
+    n = W * H * 4
+    if logu:
+        x = np.exp(rng.uniform(np.log(lo), np.log(hi), n))
+    else:
+        x = rng.uniform(lo, hi, n)
+    x = x.astype(np.float32)
+    x[n // 2:] = rng.integers(-2**31, 2**31, n - n // 2, dtype=np.int64).astype(np.int32).view(np.float32)
+    x[:_SPECIAL.size] = _SPECIAL
+    return x
+
+
+_TRANSC_CASES = [("log2", 0.001, 1000, True), ("log", 0.001, 1000, True), ("exp2", -130, 130, False),
+                 ("exp", -90, 90, False), ("sin", -100, 100, False), ("cos", -100, 100, False),
+                 ("tan", -1.5, 1.5, False), ("asin", -1, 1, False), ("acos", -1, 1, False),
+                 ("atan", -10, 10, False), ("pow", 0.01, 10, True)]
+
+
+@numba.njit
+def _map1(f, xs, out):
+    for k in range(xs.size):
+        out[k] = f(xs[k])
+
+
+@numba.njit
+def _map2(f, xs, ys, out):
+    for k in range(xs.size):
+        out[k] = f(xs[k], ys[k])
+
+
+@pytest.mark.parametrize("case", _TRANSC_CASES, ids=[c[0] for c in _TRANSC_CASES])
+def test_transcendentals_against_llvmpipe(case):
+    name, lo, hi, logu = case
+    rng = np.random.default_rng(sum(map(ord, name)))
+    x = _transc_inputs(rng, lo, hi, logu)
+    fn = getattr(G, name)
+    out = np.empty_like(x)
+    if name == "pow":
+        y = rng.uniform(-4, 4, x.size).astype(np.float32)
+        y[x.size // 2:] = _transc_inputs(rng, 0, 1, False)[x.size // 2:]
+        sp = np.repeat(_SPECIAL, _SPECIAL.size)
+        x[:sp.size] = sp
+        y[:sp.size] = np.tile(_SPECIAL, _SPECIAL.size)
+        ref = _llvmpipe("o = pow(i0, i1);", [x.reshape(-1, 4), y.reshape(-1, 4)]).reshape(-1)
+        with np.errstate(all="ignore"):
+            _map2(numba.njit(lambda a, b: pow(a, b)), x, y, out)
+    else:
+        ref = _llvmpipe(f"o = {name}(i0);", [x.reshape(-1, 4)]).reshape(-1)
+        with np.errstate(all="ignore"):
+            _map1(numba.njit(lambda a: fn(a)), x, out)
+    ok = (bits(ref) == bits(out)) | (np.isnan(ref) & np.isnan(out))
+    bad = np.nonzero(~ok)[0]
+    assert ok.all(), f"{name}: {bad.size} of {ok.size} differ, e.g. x={x[bad[:3]]} ref={ref[bad[:3]]} ours={out[bad[:3]]}"
+    idx = np.r_[0:_SPECIAL.size ** 2 if name == "pow" else _SPECIAL.size, x.size // 2:x.size // 2 + 200, 2000:2200]
+    with np.errstate(all="ignore"):             # Python mode agrees bit for bit
+        for k in idx:
+            py = fn(x[k], y[k]) if name == "pow" else fn(x[k])
+            assert same(py, out[k]), (name, x[k], py, out[k])
