@@ -39,7 +39,8 @@ class Buffer:
 
     @property
     def data(self):
-        return bytes(self._data)
+        """The contents, read-only and without a copy (draws read vertices straight from it)."""
+        return memoryview(self._data).toreadonly()
 
     @property
     def size(self):

@@ -33,10 +33,10 @@ def vertex_sequence(index_data, element_size, first, count):
     if first + count > available:
         raise DrawError(f"the draw reads indices {first}..{first + count - 1} but the index buffer holds "
                         f"{available} indices of {element_size} bytes")
-    return np.frombuffer(index_data, dtype=dtype, count=count, offset=first * element_size).astype(np.int64)
+    return np.frombuffer(index_data, dtype=dtype, count=count, offset=first * element_size)
 
 
-def fetch_attributes(program, bindings, vertex_ids, instances):
+def fetch_attributes(program, bindings, largest_vertex, instances):
     """The shader's attributes as arrays, checking that every row the draw reads exists."""
     attributes = {}
     for variable in program.vertex.inputs:
@@ -46,7 +46,7 @@ def fetch_attributes(program, bindings, vertex_ids, instances):
         data = binding.buffer.data
         rows = len(data) // binding.format.stride if binding.format.stride else 0
         if binding.format.divisor == 0:
-            needed = int(vertex_ids.max()) + 1 if len(vertex_ids) else 0
+            needed = largest_vertex + 1
             what = f"vertex {needed - 1}"
         else:
             needed = (instances - 1) // binding.format.divisor + 1 if instances else 0
@@ -59,27 +59,69 @@ def fetch_attributes(program, bindings, vertex_ids, instances):
             raise DrawError(f"attribute {variable.name!r} is {variable.type} in the shader but its buffer "
                             f"format {binding.format.text!r} gives {'integers' if not integer else 'floats'}")
         array = decode_field(data, binding.format, binding.field, rows, variable.size, integer)
-        attributes[variable.name] = (array, binding.format.divisor)
+        attributes[variable.name] = (array.reshape(-1), binding.format.divisor)
     return attributes
+
+
+BATCH_TRIANGLES = 1 << 16  # triangles per pass through the stages: memory stays bounded whatever the draw
 
 
 def draw_triangles(compiled, bindings, uniforms, sequence, mode, instances, color, depth, view, state, indexed,
                    element_size):
-    """Draw `instances` copies of the triangles over the vertex `sequence` into the colour and depth arrays."""
-    program = compiled.program
-    if len(sequence) and sequence.min() < 0:
-        raise DrawError("negative vertex index")
-    per_instance = any(b.format.divisor for b in bindings.values())
-    segment_of_triangle, fetched = primitive_assembly.segments(mode, sequence, indexed, element_size, per_instance)
-    vertex_ids = np.unique(np.concatenate([sequence, *fetched]))
-    slots = np.searchsorted(vertex_ids, sequence)
-    triangles = primitive_assembly.assemble(mode, len(sequence), instances, len(vertex_ids), slots)
-    if len(triangles) == 0:
+    """Draw `instances` copies of the triangles over the vertex `sequence` into the colour and depth arrays.
+
+    The draw goes through the stages in batches of whole segments (primitive_assembly.segments) of at most
+    BATCH_TRIANGLES triangles (or instances of them), so its memory does not grow with its size; the
+    framebuffer is written in draw order either way, so the result does not depend on the batching. A draw
+    of several batches that fails part way (an error, Ctrl-C) restores the framebuffer it was drawing into."""
+    n_triangles = primitive_assembly.triangle_count(mode, len(sequence))
+    if n_triangles == 0:
         return
-    attributes = fetch_attributes(program, bindings, vertex_ids, instances)
-    positions, varyings = vertex_stage.run(compiled, attributes, uniforms, vertex_ids, instances)
-    through_pipeline = _segments_clipped(positions, vertex_ids, fetched, instances)[
-        np.repeat(np.arange(instances), len(segment_of_triangle)) * len(fetched) + np.tile(segment_of_triangle, instances)]
+    per_instance = any(b.format.divisor for b in bindings.values())
+    segments = primitive_assembly.segments(mode, sequence, indexed, element_size, per_instance)
+    largest = int(sequence.max()) if segments.whole_range is None else segments.whole_range[1]
+    attributes = fetch_attributes(compiled.program, bindings, largest, instances)
+    batches = list(_batches(segments, n_triangles, instances))
+    saved = (color.copy(), depth.copy()) if len(batches) > 1 or compiled.debug else None
+    try:
+        for first_instance, n_instances, first_segment, last_segment in batches:
+            first = first_segment * segments.per_segment
+            last = min(last_segment * segments.per_segment, n_triangles)
+            corners = sequence[primitive_assembly.triangle_order(mode, len(sequence), first, last)]
+            fetched = [segments.fetched(s) for s in range(first_segment, last_segment)]
+            segment_of_triangle = np.arange(first, last) // segments.per_segment - first_segment
+            _draw_batch(compiled, attributes, uniforms, corners, segment_of_triangle, fetched, first_instance,
+                        n_instances, color, depth, view, state)
+    except BaseException:
+        if saved is not None:
+            color[...], depth[...] = saved
+        raise
+
+
+def _batches(segments, n_triangles, instances):
+    """(first instance, instance count, first segment, end segment) of each batch."""
+    if n_triangles <= BATCH_TRIANGLES // 4:  # small meshes: several instances at a time
+        step = max(1, BATCH_TRIANGLES // n_triangles)
+        for first_instance in range(0, instances, step):
+            yield first_instance, min(step, instances - first_instance), 0, segments.count
+        return
+    per_batch = max(1, BATCH_TRIANGLES // segments.per_segment)
+    for instance in range(instances):
+        for first in range(0, segments.count, per_batch):
+            yield instance, 1, first, min(first + per_batch, segments.count)
+
+
+def _draw_batch(compiled, attributes, uniforms, corners, segment_of_triangle, fetched, first_instance,
+                instances, color, depth, view, state):
+    """Triangles with vertex ids `corners` (T, 3), for `instances` instances, through every stage."""
+    program = compiled.program
+    fetched_ids = np.concatenate(fetched)
+    vertex_ids, slot_of = _shaded_vertices(corners, fetched_ids)
+    triangles = primitive_assembly.assemble(slot_of(corners), instances, len(vertex_ids))
+    positions, varyings = vertex_stage.run(compiled, attributes, uniforms, vertex_ids, first_instance, instances)
+    clipped = _segments_clipped(positions, slot_of(fetched_ids), [len(f) for f in fetched], instances,
+                                len(vertex_ids))
+    through_pipeline = clipped[:, segment_of_triangle].reshape(-1)
     positions, varyings, computed_in_c, triangles, through_pipeline = clipping.clip_triangles(
         positions, varyings, triangles, through_pipeline, program.interpolation_modes)
     scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
@@ -87,8 +129,23 @@ def draw_triangles(compiled, bindings, uniforms, sequence, mode, instances, colo
     fragment_stage.run(compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state)
 
 
-def _segments_clipped(positions, vertex_ids, fetched, instances):
-    """Per (instance, segment): did the segment fetch a vertex outside a clip plane? (flat index)"""
-    codes = clipping.outcodes(positions).reshape(instances, len(vertex_ids))
-    return np.array([[codes[i, np.searchsorted(vertex_ids, ids)].any() for ids in fetched]
-                     for i in range(instances)]).reshape(-1)
+def _shaded_vertices(corners, fetched_ids):
+    """The sorted vertex ids to shade, and a function mapping vertex ids to their slot among them."""
+    largest = max(int(corners.max()), int(fetched_ids.max()))
+    if largest < 4 * (corners.size + fetched_ids.size) + (1 << 20):  # a lookup table beats sorting
+        used = np.zeros(largest + 1, np.bool_)
+        used[corners.reshape(-1)] = True
+        used[fetched_ids] = True
+        vertex_ids = np.flatnonzero(used)
+        table = np.zeros(largest + 1, np.int64)
+        table[vertex_ids] = np.arange(len(vertex_ids))
+        return vertex_ids, lambda ids: table[ids]
+    vertex_ids = np.unique(np.concatenate([corners.reshape(-1), fetched_ids]))
+    return vertex_ids, lambda ids: np.searchsorted(vertex_ids, ids)
+
+
+def _segments_clipped(positions, fetched_slots, fetched_counts, instances, per_instance):
+    """(instances, segments): did the segment fetch a vertex outside a clip plane?"""
+    outside = (clipping.outcodes(positions) != 0).reshape(instances, per_instance)[:, fetched_slots]
+    starts = np.concatenate([[0], np.cumsum(fetched_counts)[:-1]])
+    return np.logical_or.reduceat(outside, starts, axis=1)

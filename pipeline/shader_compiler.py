@@ -385,7 +385,7 @@ def _uniform_types(variables):
 
 def _vertex_signature(program):
     shader = program.vertex
-    arguments = [numba.types.int64, numba.types.int64, _array(np.int32)]
+    arguments = [numba.types.int64, numba.types.int64, numba.types.int64, _array(np.int32)]
     for v in shader.inputs:
         if v.name not in VERTEX_BUILTINS:
             arguments += [_array(np.int32 if v.type in ("int", "bool") else np.float32), numba.types.int64]

@@ -12,7 +12,7 @@ def load_expression(variable, array, index):
 def generate_loop(program):
     shader = program.vertex
     attributes = [v for v in shader.inputs if v.name not in ("gl_VertexID", "gl_InstanceID")]
-    arguments = ["n_slots", "n_per_instance", "vertex_ids"]
+    arguments = ["n_slots", "n_per_instance", "first_instance", "vertex_ids"]
     arguments += [f"a_{v.name}, d_{v.name}" for v in attributes]
     arguments += [f"u_{v.name}" for v in shader.uniforms]
     arguments += ["out_positions", "out_varyings"]
@@ -20,7 +20,7 @@ def generate_loop(program):
     lines += [f"    {v.name} = {load_expression(v, 'u_' + v.name, 0)}" for v in shader.uniforms]
     lines += [f"    width = {program.varying_width}",
               "    for s in range(n_slots):",
-              "        gl_InstanceID = np.int32(s // n_per_instance)",
+              "        gl_InstanceID = np.int32(first_instance + s // n_per_instance)",
               "        gl_VertexID = vertex_ids[s % n_per_instance]"]
     for v in attributes:  # d_<name>: 0 = per vertex, else the instance divisor
         lines += [f"        row = gl_VertexID if d_{v.name} == 0 else gl_InstanceID // d_{v.name}",
@@ -35,20 +35,21 @@ def generate_loop(program):
     return "\n".join(lines) + "\n"
 
 
-def run(compiled, attributes, uniforms, vertex_ids, instances):
-    """Shade len(vertex_ids) vertices for each instance. `attributes[name]` is (array, divisor) with the
-    array already in the shader's component count; returns (positions (S, 4), varyings (S, K))."""
+def run(compiled, attributes, uniforms, vertex_ids, first_instance, instances):
+    """Shade len(vertex_ids) vertices for each of `instances` instances from `first_instance`.
+    `attributes[name]` is (array, divisor) with the array already in the shader's component count and
+    flattened; returns (positions (S, 4), varyings (S, K))."""
     program = compiled.program
     n_per_instance = len(vertex_ids)
     n_slots = n_per_instance * instances
     positions = np.empty(n_slots * 4, np.float32)
     varyings = np.empty(n_slots * program.varying_width, np.float32)
-    arguments = [n_slots, max(n_per_instance, 1), vertex_ids.astype(np.int32)]
+    arguments = [n_slots, max(n_per_instance, 1), first_instance, vertex_ids.astype(np.int32)]
     for variable in program.vertex.inputs:
         if variable.name in ("gl_VertexID", "gl_InstanceID"):
             continue
         array, divisor = attributes[variable.name]
-        arguments += [np.ascontiguousarray(array).reshape(-1), divisor]
+        arguments += [array, divisor]
     arguments += [uniforms[v.name] for v in program.vertex.uniforms]
     compiled.run_vertex_shader(*arguments, positions, varyings)
     return positions.reshape(n_slots, 4), varyings.reshape(n_slots, program.varying_width)
