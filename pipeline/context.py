@@ -33,9 +33,13 @@ class Buffer:
     def __init__(self, ctx, data=None, reserve=0, dynamic=False):
         if data is not None and reserve:
             raise Error("buffer: give data or reserve, not both")
+        if data is None and not reserve:
+            raise Error("buffer: missing data or reserve (as moderngl)")
         self.ctx = ctx
         self.dynamic = dynamic
         self._data = bytearray(_as_bytes(data)) if data is not None else bytearray(int(reserve))
+        if not self._data:
+            raise Error("buffer: the buffer cannot be empty (as moderngl)")
 
     @property
     def data(self):
@@ -255,8 +259,8 @@ def detect_format(program, names):
 class Renderbuffer:
     def __init__(self, ctx, size, components=4, samples=0, dtype="f1", depth=False):
         width, height = size
-        if width <= 0 or height <= 0:
-            raise Error(f"renderbuffer: size must be positive, got {size}")
+        if width < 0 or height < 0:
+            raise Error(f"renderbuffer: size must not be negative, got {size}")
         if samples not in (0, 1):
             raise Error("renderbuffer: multisampling is not supported yet")
         if not depth and (dtype != "f1" or components != 4):
@@ -305,6 +309,8 @@ class Framebuffer:
         sizes = {a.size for a in color_attachments + ((depth_attachment,) if depth_attachment else ())}
         if len(sizes) != 1:
             raise Error(f"framebuffer: attachment sizes differ: {sorted(sizes)}")
+        if 0 in next(iter(sizes)):
+            raise Error(f"framebuffer: attachments of size {next(iter(sizes))} are incomplete (as in GL)")
         self.ctx = ctx
         self.color_attachments = color_attachments
         self.depth_attachment = depth_attachment

@@ -131,15 +131,16 @@ def _draw_batch(compiled, attributes, uniforms, corners, segment_of_triangle, fe
 
 def _shaded_vertices(corners, fetched_ids):
     """The sorted vertex ids to shade, and a function mapping vertex ids to their slot among them."""
-    largest = max(int(corners.max()), int(fetched_ids.max()))
-    if largest < 4 * (corners.size + fetched_ids.size) + (1 << 20):  # a lookup table beats sorting
-        used = np.zeros(largest + 1, np.bool_)
-        used[corners.reshape(-1)] = True
-        used[fetched_ids] = True
-        vertex_ids = np.flatnonzero(used)
-        table = np.zeros(largest + 1, np.int64)
-        table[vertex_ids] = np.arange(len(vertex_ids))
-        return vertex_ids, lambda ids: table[ids]
+    low = min(int(corners.min()), int(fetched_ids.min()))
+    span = max(int(corners.max()), int(fetched_ids.max())) - low + 1
+    if span < 4 * (corners.size + fetched_ids.size) + (1 << 16):  # a lookup table beats sorting
+        used = np.zeros(span, np.bool_)
+        used[corners.reshape(-1) - low] = True
+        used[fetched_ids - low] = True
+        local = np.flatnonzero(used)
+        table = np.zeros(span, np.int32)
+        table[local] = np.arange(len(local), dtype=np.int32)
+        return local + low, lambda ids: table[ids - low]
     vertex_ids = np.unique(np.concatenate([corners.reshape(-1), fetched_ids]))
     return vertex_ids, lambda ids: np.searchsorted(vertex_ids, ids)
 

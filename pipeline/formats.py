@@ -86,10 +86,7 @@ def decode_field(data: bytes, fmt: BufferFormat, field: Field, rows: int, compon
     if components == 4 and field.count < 4:
         out[:, 3] = 1
     n = min(components, field.count)
-    if integer:
-        out[:, :n] = raw[:, :n]
-    elif field.kind == "f" and field.size == 1:
-        out[:, :n] = raw[:, :n].astype(np.float32) / np.float32(255)
-    else:
-        out[:, :n] = raw[:, :n].astype(np.float32)
+    out[:, :n] = raw[:, :n]  # converted in place, without a temporary as large as the buffer
+    if field.kind == "f" and field.size == 1 and not integer:
+        out[:, :n] /= np.float32(255)
     return out

@@ -10,7 +10,7 @@ triangle, coverage per pixel, then the fragment shader and the per-fragment oper
 The generic parts are the functions of rasterizer.py, culling.py, interpolation.py, depth_test.py and
 output_merge.py; this module writes the loop that calls them around the program's fragment shader.
 """
-from .vertex_stage import load_expression
+from .vertex_stage import call_arguments, load_expression
 
 LOOP = '''
 @kernel
@@ -115,7 +115,7 @@ def generate_loop(program):
         uniform_arguments="".join(f"u_{v.name}, " for v in shader.uniforms),
         uniform_loads="\n".join(loads) or "    pass",
         input_loads="\n".join(inputs) or "                        pass",
-        shader_arguments=", ".join(v.name for v in shader.inputs + shader.uniforms),
+        shader_arguments=call_arguments(shader),
     )
 
 

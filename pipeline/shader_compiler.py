@@ -196,6 +196,9 @@ def transform(function, kind, _namespace=None):
         for name, helper in _module_helpers(function).items():
             namespace[name] = transform(helper, "helper", namespace)
     tree = _Float32Literals().visit(_source_tree(function))
+    arguments = tree.body[0].args
+    arguments.args += arguments.kwonlyargs  # uniforms: positional after the inputs (Numba binds keyword-only
+    arguments.kwonlyargs, arguments.kw_defaults = [], []  # parameters unreliably)
     if kind == "fragment":
         tree = _DiscardToReturn().visit(tree)
     ast.fix_missing_locations(tree)
@@ -206,16 +209,23 @@ def transform(function, kind, _namespace=None):
 
 
 def python_shader(interface):
-    """The shader as plain Python (debug mode), with the calling convention of the transformed one."""
+    """The shader as plain Python (debug mode), with the calling convention of the transformed one:
+    inputs then uniforms by position, and a fragment shader returning (colour, alive)."""
     function = interface.function
+    n_inputs = len(interface.inputs)
+    names = [v.name for v in interface.uniforms]
+
+    def call(args):
+        return function(*args[:n_inputs], **dict(zip(names, args[n_inputs:])))
+
     if interface.kind == "fragment":
         def fragment(*args):
             try:
-                return function(*args), True
+                return call(args), True
             except Discard:
                 return glsl.vec4(0.0), False
         return fragment
-    return function
+    return lambda *args: call(args)
 
 
 # ---------------------------------------------------------------- programs

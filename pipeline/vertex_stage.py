@@ -9,6 +9,11 @@ def load_expression(variable, array, index):
     return f"load_{variable.type}({array}, {index})" if variable.type != "bool" else f"{array}[{index}] != 0"
 
 
+def call_arguments(shader):
+    """Inputs, then uniforms, by position (the shader compiler makes the keyword-only uniforms positional)."""
+    return ", ".join(v.name for v in shader.inputs + shader.uniforms)
+
+
 def generate_loop(program):
     shader = program.vertex
     attributes = [v for v in shader.inputs if v.name not in ("gl_VertexID", "gl_InstanceID")]
@@ -25,7 +30,7 @@ def generate_loop(program):
     for v in attributes:  # d_<name>: 0 = per vertex, else the instance divisor
         lines += [f"        row = gl_VertexID if d_{v.name} == 0 else gl_InstanceID // d_{v.name}",
                   f"        {v.name} = {load_expression(v, 'a_' + v.name, f'row * {v.size}')}"]
-    call = f"vertex_shader({', '.join(v.name for v in shader.inputs + shader.uniforms)})"
+    call = f"vertex_shader({call_arguments(shader)})"
     if not program.varyings:
         lines.append(f"        store_vec4(out_positions, s * 4, {call})")
     else:

@@ -144,3 +144,26 @@ def test_vertex_array_short_form_detects_the_format(ctx, prog):
     vao = ctx.vertex_array(prog, triangle_buffer(ctx), "in_pos", "in_color")
     assert vao.vertices == 3
     assert vao._bindings["in_color"].field.offset == 12
+
+
+def test_empty_buffer_and_zero_sized_framebuffer(ctx):
+    # as moderngl: an empty buffer is refused; a 0x0 renderbuffer exists but makes no framebuffer
+    with pytest.raises(pipeline.Error, match="cannot be empty"):
+        ctx.buffer(b"")
+    with pytest.raises(pipeline.Error, match="missing data or reserve"):
+        ctx.buffer()
+    empty = ctx.renderbuffer((0, 0))
+    with pytest.raises(pipeline.Error, match="incomplete"):
+        ctx.framebuffer(color_attachments=[empty])
+
+
+def test_zero_instances_and_vertices_draw_nothing(ctx, prog):
+    vao = ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f", "in_pos", "in_color")])
+    fbo = ctx.simple_framebuffer((4, 4))
+    fbo.use()
+    fbo.clear(0.5, 0.5, 0.5, 1.0)
+    before = fbo.read(components=4)
+    vao.render(instances=0)
+    vao.render(vertices=0)
+    vao.render(vertices=2)  # less than one triangle
+    assert fbo.read(components=4) == before
