@@ -47,3 +47,26 @@ def pixel_bounds(x0, x1, x2, limit):
     first = max((low + FIXED_ONE - 1) >> SUBPIXEL_BITS, 0)
     last = min(high >> SUBPIXEL_BITS, limit - 1)
     return first, last
+
+
+@kernel
+def edge_span(c, dcdx, dcdy, py, first, last):
+    """The pixels first..last of row py where one edge function is > 0, as an interval: with
+    A = c + dcdy*256*py and S = dcdx*256, E(px) = A - S*px > 0 solved exactly in integers."""
+    a = c + dcdy * FIXED_ONE * py
+    s = dcdx * FIXED_ONE
+    if s > 0:
+        last = min(last, (a - 1) // s)
+    elif s < 0:
+        first = max(first, (-a) // (-s) + 1)
+    elif a <= 0:
+        return 1, 0
+    return first, last
+
+
+@kernel
+def covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, last):
+    """The covered pixels of row py, first..last: where all three edge functions are > 0."""
+    first, last = edge_span(c0, dcdx0, dcdy0, py, first, last)
+    first, last = edge_span(c1, dcdx1, dcdy1, py, first, last)
+    return edge_span(c2, dcdx2, dcdy2, py, first, last)

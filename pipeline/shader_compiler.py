@@ -317,17 +317,16 @@ def _module_source(program, key):
         f"vertex shader:   {program.vertex.function.__qualname__} ({program.vertex.location})",
         f'fragment shader: {program.fragment.function.__qualname__} ({program.fragment.location})"""',
         "import numpy as np",
-        "from pipeline.glsl import vec4",
+        "from pipeline.glsl import vec2, vec3, vec4",
         "from pipeline.glsl import " + ", ".join(sorted(
             {f"load_{t}" for t in glsl.TYPES} | {f"store_{t}" for t in glsl.TYPES if t in ("float",) or t.startswith("vec")})),
         "from pipeline.jit import kernel",
-        "from pipeline.rasterizer import snap, signed_area, edge_setup, pixel_bounds",
+        "from pipeline.rasterizer import snap, signed_area, edge_setup, pixel_bounds, covered_span",
         "from pipeline.culling import is_front_facing, is_culled, draw_stage_culls",
         "from pipeline.interpolation import setup_deltas, plane, evaluate",
         "from pipeline.depth_test import to_z24, passes",
         "from pipeline.output_merge import to_unorm8",
         "from pipeline.shader_compiler import registered_shaders",
-        "from pipeline.clipping import SMOOTH, FLAT",
         f"vertex_shader, fragment_shader = registered_shaders({key!r})",
         "",
         vertex_stage.generate_loop(program),
@@ -405,11 +404,10 @@ def _vertex_signature(program):
 
 def _fragment_signature(program):
     i64, boolean = numba.types.int64, numba.types.boolean
-    return tuple([_array(np.int32, 2), _array(np.bool_), _array(np.float32, 2), _array(np.float32, 2),
-                  _array(np.int8)]
+    return tuple([_array(np.int32, 2), _array(np.bool_), _array(np.float32, 2), _array(np.float32, 2)]
                  + _uniform_types(program.fragment.uniforms)
                  + [_array(np.uint8, 3), _array(np.uint32, 2), _array(np.bool_), i64, boolean, boolean, i64,
-                    boolean])
+                    boolean, i64])
 
 
 _REASONS = [r"raised a specific error:\s*\n\s*(?:\w+Error: )?(.+)", r"(Untyped global name .+)",
