@@ -15,10 +15,12 @@ _ONE = np.float32(1.0)
 
 @kernel
 def to_z24(z):
-    if not z > _ZERO:  # also NaN
-        z = _ZERO
-    elif z > _ONE:
+    # lp_build_clamp: min(z, 1) then max(z, 0), as x86 minps/maxps: a NaN z becomes 1 (minps returns its
+    # second operand when the first is NaN)
+    if not z < _ONE:
         z = _ONE
+    if z < _ZERO:
+        z = _ZERO
     return np.uint32(np.rint(z * _DEPTH_MAX_F))
 
 

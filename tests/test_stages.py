@@ -126,6 +126,7 @@ def test_z24_conversion():
     assert depth_test.to_z24(f32(1.0)) == 0xFFFFFF
     assert depth_test.to_z24(f32(0.5)) == 8388608      # 8388607.5 rounds to even
     assert depth_test.to_z24(f32(-3.0)) == 0 and depth_test.to_z24(f32(7.0)) == 0xFFFFFF
+    assert depth_test.to_z24(f32("nan")) == 0xFFFFFF  # x86 minps(NaN, 1) is 1 (lp_build_clamp)
     assert depth_test.clear_value(0.5) == 8388608
 
 
