@@ -1,4 +1,5 @@
-"""Benchmark scenes: each a function (ctx, size) -> frame callable, run unchanged on both contexts."""
+"""Benchmark scenes. Each is a function (ctx) -> (frame, triangles, pixels): `frame()` draws one frame and
+returns its RGBA bytes; it runs unchanged on the emulator and on a moderngl context."""
 import numpy as np
 
 from pipeline.scene import library_program
@@ -7,7 +8,7 @@ DEPTH_TEST, CULL_FACE = 2, 4  # the same values in moderngl and pipeline
 
 
 def uv_sphere(n_lat, n_lon):
-    """Vertices (x y z r g b) and triangle indices of a unit sphere."""
+    """Vertices (x y z, nx ny nz, r g b) and triangle indices of a unit sphere: 2 * n_lat * n_lon triangles."""
     theta = np.linspace(0, np.pi, n_lat + 1)
     phi = np.linspace(0, 2 * np.pi, n_lon + 1)
     t, p = np.meshgrid(theta, phi, indexing="ij")
@@ -15,38 +16,117 @@ def uv_sphere(n_lat, n_lon):
     a = (np.arange(n_lat)[:, None] * (n_lon + 1) + np.arange(n_lon)[None, :]).reshape(-1)
     b = a + n_lon + 1
     indices = np.stack([a, b, a + 1, a + 1, b, b + 1], 1).reshape(-1)
-    return np.concatenate([positions, positions * 0.5 + 0.5], 1).astype("f4"), indices.astype("i4")
+    return np.concatenate([positions, positions, positions * 0.5 + 0.5], 1).astype("f4"), indices.astype("i4")
 
 
-def spheres(ctx, size, n_lat, grid):
-    """grid x grid spheres of 2*n_lat*n_lat*2 triangles each, filling the framebuffer."""
+def perspective(fovy, aspect, near, far):
+    f = 1 / np.tan(fovy / 2)
+    return np.array([[f / aspect, 0, 0, 0], [0, f, 0, 0],
+                     [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)], [0, 0, -1, 0]])
+
+
+def translate(x, y, z):
+    m = np.identity(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def scale(s):
+    return np.diag([s, s, s, 1.0])
+
+
+def column_major(m):
+    return np.asarray(m, "f4").T.tobytes()
+
+
+def _sphere_grid(ctx, size, n_lat, grid, shader="color", depth_layers=1):
+    """grid x grid spheres of 2 * n_lat * 2 * n_lat triangles, in perspective, filling the framebuffer."""
     vertices, indices = uv_sphere(n_lat, 2 * n_lat)
-    prog = library_program(ctx, "color")
-    vao = ctx.vertex_array(prog, [(ctx.buffer(vertices.tobytes()), "3f 3f", "in_pos", "in_color")],
-                           index_buffer=ctx.buffer(indices.tobytes()))
+    prog = library_program(ctx, shader)
+    content = ([(ctx.buffer(vertices.tobytes()), "3f 12x 3f", "in_pos", "in_color")] if shader == "color" else
+               [(ctx.buffer(vertices.tobytes()), "3f 3f 3f", "in_pos", "in_normal", "in_color")])
+    vao = ctx.vertex_array(prog, content, index_buffer=ctx.buffer(indices.tobytes()))
     fbo = ctx.simple_framebuffer(size)
-    fbo.use()
-    ctx.enable(DEPTH_TEST | CULL_FACE)
-    matrices = []
-    for i in range(grid):
-        for j in range(grid):
-            m = np.diag([0.95 / grid, 0.95 / grid, 0.5, 1.0]).astype("f4")
-            m[0, 3] = (2 * i + 1) / grid - 1
-            m[1, 3] = (2 * j + 1) / grid - 1
-            matrices.append(m.T.tobytes())  # column-major
+    projection = perspective(np.radians(40), size[0] / size[1], 1.0, 20.0)
+    half_height = np.tan(np.radians(20)) * 6.0
+    cell = 2 * half_height / grid
+    models = [translate((i - (grid - 1) / 2) * cell * size[0] / size[1] * 0.95, (j - (grid - 1) / 2) * cell, -6.0)
+              @ scale(cell * 0.5) for i in range(grid) for j in range(grid)]
+    if shader == "lit":
+        prog["light_dir"].value = (0.4, 0.7, 0.6)
+        prog["eye_pos"].value = (0.0, 0.0, 0.0)
+        prog["ambient"].value = 0.15
+        prog["shininess"].value = 24.0
 
     def frame():
+        fbo.use()
+        ctx.enable(DEPTH_TEST | CULL_FACE)
+        fbo.clear(0.05, 0.05, 0.08, 1.0, depth=1.0)
+        for model in models:
+            prog["mvp"].write(column_major(projection @ model))
+            if shader == "lit":
+                prog["model"].write(column_major(model))
+                # the normal matrix transpose(inverse(model)), column-major: inverse(model) row-major
+                prog["normal_matrix"].write(np.linalg.inv(model[:3, :3]).astype("f4").tobytes())
+            vao.render()
+        return fbo.read(components=4)
+
+    return frame, len(indices) // 3 * grid * grid, size[0] * size[1]
+
+
+def overdraw(ctx, size=(1280, 720), layers=32):
+    """Full-screen layers drawn back to front with the depth test: every layer passes and shades."""
+    rng = np.random.default_rng(3)
+    rows = []
+    for k in range(layers):
+        z = 0.9 - 1.8 * k / layers
+        colour = rng.random(3)
+        corners = [(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)]
+        rows += [(x * 1.1, y * 1.1, z, *(colour * (0.7 + 0.15 * (x + y)))) for x, y in corners]
+    prog = library_program(ctx, "color")
+    vao = ctx.vertex_array(prog, [(ctx.buffer(np.array(rows, "f4").tobytes()), "3f 3f", "in_pos", "in_color")])
+    fbo = ctx.simple_framebuffer(size)
+    prog["mvp"].write(column_major(np.identity(4)))
+
+    def frame():
+        fbo.use()
+        ctx.enable(DEPTH_TEST)
+        fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        vao.render()
+        return fbo.read(components=4)
+
+    return frame, 2 * layers, size[0] * size[1]
+
+
+def many_draws(ctx, size=(1024, 768), draws=1000):
+    """1,000 draw calls of a small mesh, each with its own matrix."""
+    vertices, indices = uv_sphere(6, 12)
+    prog = library_program(ctx, "color")
+    vao = ctx.vertex_array(prog, [(ctx.buffer(vertices.tobytes()), "3f 12x 3f", "in_pos", "in_color")],
+                           index_buffer=ctx.buffer(indices.tobytes()))
+    fbo = ctx.simple_framebuffer(size)
+    rng = np.random.default_rng(5)
+    matrices = [column_major(translate(*rng.uniform(-0.95, 0.95, 2), rng.uniform(-0.9, 0.9)) @ scale(0.04)
+                             @ np.diag([size[1] / size[0], 1, 1, 1])) for _ in range(draws)]
+
+    def frame():
+        fbo.use()
+        ctx.enable(DEPTH_TEST | CULL_FACE)
         fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
         for m in matrices:
             prog["mvp"].write(m)
             vao.render()
         return fbo.read(components=4)
 
-    return frame, len(indices) // 3 * grid * grid
+    return frame, len(indices) // 3 * draws, size[0] * size[1]
 
 
 SCENES = {
-    "triangle-bound: 1M-triangle sphere, 1024x1024": lambda ctx: spheres(ctx, (1024, 1024), 500, 1),
-    "balanced: 16 x 20k-triangle spheres, 1920x1080": lambda ctx: spheres(ctx, (1920, 1080), 71, 4),
-    "fill-bound: 4 large spheres, 1920x1080": lambda ctx: spheres(ctx, (1920, 1080), 20, 2),
+    "triangle-bound: 1M-triangle sphere, 1024x1024": lambda ctx: _sphere_grid(ctx, (1024, 1024), 500, 1),
+    "balanced: 16 x 20k-triangle spheres, 1920x1080": lambda ctx: _sphere_grid(ctx, (1920, 1080), 71, 4),
+    "fill-bound: 4 large spheres, 1920x1080": lambda ctx: _sphere_grid(ctx, (1920, 1080), 20, 2),
+    "overdraw: 32 full-screen layers, 1280x720": lambda ctx: overdraw(ctx),
+    "many draws: 1000 x 144-triangle mesh, 1024x768": lambda ctx: many_draws(ctx),
+    "large framebuffer: 4 spheres, 3840x2160": lambda ctx: _sphere_grid(ctx, (3840, 2160), 40, 2),
+    "per-pixel lit: 4 Blinn-Phong spheres, 1920x1080": lambda ctx: _sphere_grid(ctx, (1920, 1080), 40, 2, "lit"),
 }

@@ -1,6 +1,7 @@
 """One draw call through every stage, in order (llvmpipe's draw -> setup -> rasterize -> shade):
 vertex fetch and shading, primitive assembly, clipping, perspective divide and viewport, then
 rasterization with the fragment stage, depth test and output merge. Each stage is its own module."""
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,6 +64,22 @@ def fetch_attributes(program, bindings, largest_vertex, instances):
     return attributes
 
 
+STAGES = ("assembly", "vertex", "clip", "viewport", "setup", "raster", "fragment", "output")
+stage_times = None  # set to a dict to accumulate seconds per stage (benchmarks --stages); slows draws
+
+
+class _StageClock:
+    """Adds the time since the last tick to stage_times[stage]."""
+
+    def __init__(self):
+        self.last = time.perf_counter()
+
+    def tick(self, stage):
+        now = time.perf_counter()
+        stage_times[stage] = stage_times.get(stage, 0.0) + now - self.last
+        self.last = now
+
+
 BATCH_TRIANGLES = 1 << 16  # triangles per pass through the stages: memory stays bounded whatever the draw
 
 
@@ -115,18 +132,33 @@ def _draw_batch(compiled, attributes, uniforms, corners, segment_of_triangle, fe
                 instances, color, depth, view, state):
     """Triangles with vertex ids `corners` (T, 3), for `instances` instances, through every stage."""
     program = compiled.program
+    clock = _StageClock() if stage_times is not None else None
     fetched_ids = np.concatenate(fetched)
     vertex_ids, slot_of = _shaded_vertices(corners, fetched_ids)
     triangles = primitive_assembly.assemble(slot_of(corners), instances, len(vertex_ids))
+    clock and clock.tick("assembly")
     positions, varyings = vertex_stage.run(compiled, attributes, uniforms, vertex_ids, first_instance, instances)
+    clock and clock.tick("vertex")
     clipped = _segments_clipped(positions, slot_of(fetched_ids), [len(f) for f in fetched], instances,
                                 len(vertex_ids))
     through_pipeline = clipped[:, segment_of_triangle].reshape(-1)
     positions, varyings, computed_in_c, triangles, through_pipeline = clipping.clip_triangles(
         positions, varyings, triangles, through_pipeline, program.interpolation_modes)
+    clock and clock.tick("clip")
     scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
     window = viewport.to_window(positions, computed_in_c, scale, translate)
-    fragment_stage.run(compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state)
+    arguments = (compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state)
+    if clock:  # the fused loop, run stopping after each of its stages in turn, then whole
+        clock.tick("viewport")
+        cumulative = []
+        for limit in (1, 2, 3, 4):
+            start = time.perf_counter()
+            fragment_stage.run(*arguments, stage_limit=limit)
+            cumulative.append(time.perf_counter() - start)
+        for stage, before, after in zip(("setup", "raster", "fragment", "output"), [0.0] + cumulative, cumulative):
+            stage_times[stage] = stage_times.get(stage, 0.0) + max(after - before, 0.0)
+        return
+    fragment_stage.run(*arguments)
 
 
 def _shaded_vertices(corners, fetched_ids):

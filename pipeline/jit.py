@@ -6,3 +6,8 @@ from numba import njit
 def kernel(function):
     """A stage loop or helper: compiled once and cached in __pycache__ beside its module."""
     return njit(cache=True, nogil=True, error_model="numpy")(function)
+
+
+def threads():
+    """How many threads the emulator's stage loops use."""
+    return 1
