@@ -129,17 +129,22 @@ def outcodes(positions):
 
 
 @kernel
-def clip_triangles(positions, varyings, triangles, through_pipeline, modes):
-    """Clip every triangle. Returns (positions, varyings, computed_in_c, triangles, through_pipeline) of the
-    clipped draw; through_pipeline marks the triangles that Mesa sends through its draw pipeline (see
-    primitive_assembly.segments), which the clipper's own output always is."""
+def clip_triangles(positions, varyings, triangles, codes, through_pipeline, modes):
+    """Clip every triangle (`codes`: the vertices' outcodes). Returns (positions, varyings, computed_in_c,
+    triangles, through_pipeline) of the clipped draw; through_pipeline marks the triangles that Mesa sends
+    through its draw pipeline (see primitive_assembly.segments), which the clipper's own output always is."""
     n_vertices, n_varyings = varyings.shape
-    codes = outcodes(positions)
     n_clipped = 0
+    n_rejected = 0
     for t in range(triangles.shape[0]):
         a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-        if (codes[a] | codes[b] | codes[c]) != 0 and (codes[a] & codes[b] & codes[c]) == 0:
-            n_clipped += 1
+        if (codes[a] | codes[b] | codes[c]) != 0:
+            if (codes[a] & codes[b] & codes[c]) == 0:
+                n_clipped += 1
+            else:
+                n_rejected += 1
+    if n_clipped == 0 and n_rejected == 0:  # nothing to do: no copies
+        return positions, varyings, np.zeros(n_vertices, np.bool_), triangles, through_pipeline
 
     width = 4 + n_varyings
     capacity = n_vertices + n_clipped * (MAX_POLYGON + 1)

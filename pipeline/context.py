@@ -6,7 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import culling, depth_test, primitive_assembly, shader_compiler
-from .draw import DrawError, FragmentState, draw_triangles, vertex_sequence
+from .draw import DrawError, DrawPlan, FragmentState, draw_triangles, vertex_sequence
 from .formats import BufferFormat, Field, FormatError, parse_format
 
 NOTHING, BLEND, DEPTH_TEST, CULL_FACE, RASTERIZER_DISCARD, PROGRAM_POINT_SIZE = 0, 1, 2, 4, 8, 16
@@ -38,6 +38,7 @@ class Buffer:
         self.ctx = ctx
         self.dynamic = dynamic
         self._data = bytearray(_as_bytes(data)) if data is not None else bytearray(int(reserve))
+        self.version = 0  # bumped by every change: draws cache what they derive from the contents
         if not self._data:
             raise Error("buffer: the buffer cannot be empty (as moderngl)")
 
@@ -55,6 +56,7 @@ class Buffer:
         if offset < 0 or offset + len(data) > len(self._data):
             raise Error(f"buffer.write: {len(data)} bytes at offset {offset} do not fit in {len(self._data)} bytes")
         self._data[offset:offset + len(data)] = data
+        self.version += 1
 
     def read(self, size=-1, offset=0):
         end = len(self._data) if size < 0 else offset + size
@@ -64,12 +66,15 @@ class Buffer:
 
     def orphan(self, size=-1):
         self._data = bytearray(len(self._data) if size < 0 else size)
+        self.version += 1
 
     def clear(self):
         self._data[:] = bytes(len(self._data))
+        self.version += 1
 
     def release(self):
         self._data = bytearray()
+        self.version += 1
 
 
 class Uniform:
@@ -195,6 +200,7 @@ class VertexArray:
         self.index_element_size = index_element_size
         self.mode = TRIANGLES if mode is None else mode
         self.instances = 1
+        self._cached_plan = None
         self._bindings = {}
         for entry in content:
             if len(entry) < 3:
@@ -230,6 +236,20 @@ class VertexArray:
             return self.index_buffer.size // self.index_element_size
         counts = [b.buffer.size // b.format.stride for b in self._bindings.values() if b.format.divisor == 0]
         return min(counts) if counts else 0
+
+    def _plan(self, mode, vertices, first, instances):
+        """The draw's plan (draw.DrawPlan), kept while the buffers and the arguments stay the same."""
+        buffers = {id(b.buffer): b.buffer for b in self._bindings.values()}
+        if self.index_buffer is not None:
+            buffers[id(self.index_buffer)] = self.index_buffer
+        key = (mode, vertices, first, instances, tuple((k, b.version, b.size) for k, b in buffers.items()))
+        if self._cached_plan is None or self._cached_plan[0] != key:
+            index_data = self.index_buffer.data if self.index_buffer is not None else None
+            sequence = vertex_sequence(index_data, self.index_element_size, first, vertices)
+            plan = DrawPlan(self.program._linked, self._bindings, sequence, mode, instances,
+                            index_data is not None, self.index_element_size)
+            self._cached_plan = (key, plan)
+        return self._cached_plan[1]
 
     def render(self, mode=None, vertices=-1, *, first=0, instances=-1):
         mode = self.mode if mode is None else mode
@@ -333,10 +353,14 @@ class Framebuffer:
             x, y, w, h = (0, 0, *viewport) if len(viewport) == 2 else viewport
             rows = slice(max(y, 0), max(min(y + h, self.height), 0))
             cols = slice(max(x, 0), max(min(x + w, self.width), 0))
+        bytes_ = np.array([_float_to_unorm8(v) for v in (red, green, blue, alpha)], np.uint8)
         for attachment in self.color_attachments:
-            for c, value in enumerate((red, green, blue, alpha)):
-                if self.color_mask[c]:
-                    attachment.array[rows, cols, c] = _float_to_unorm8(value)
+            if all(self.color_mask):
+                attachment.array[rows, cols] = bytes_
+            else:
+                for c in range(4):
+                    if self.color_mask[c]:
+                        attachment.array[rows, cols, c] = bytes_[c]
         if self.depth_attachment is not None and self.depth_mask:
             self.depth_attachment.array[rows, cols] = depth_test.clear_value(depth)
 
@@ -482,7 +506,6 @@ class Context:
             raise Error(f"cull_face must be 'back', 'front' or 'front_and_back', not {self.cull_face!r}")
         if self.front_face not in ("ccw", "cw"):
             raise Error(f"front_face must be 'ccw' or 'cw', not {self.front_face!r}")
-        index_data = vao.index_buffer.data if vao.index_buffer is not None else None
         has_depth = fbo.depth_attachment is not None
         state = FragmentState(
             cull_mode=_CULL_FACES[self.cull_face] if self._flags & CULL_FACE else culling.CULL_NONE,
@@ -494,10 +517,8 @@ class Context:
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
         program = vao.program
         try:
-            sequence = vertex_sequence(index_data, vao.index_element_size, first, vertices)
-            draw_triangles(program._compiled, vao._bindings, program._uniform_storage, sequence, mode, instances,
-                           fbo.color_attachments[0].array, depth, fbo.viewport, state,
-                           indexed=index_data is not None, element_size=vao.index_element_size)
+            draw_triangles(program._compiled, vao._plan(mode, vertices, first, instances), program._uniform_storage,
+                           fbo.color_attachments[0].array, depth, fbo.viewport, state)
         except DrawError as error:
             raise Error(f"render: {error}") from None
 

@@ -64,7 +64,7 @@ def fetch_attributes(program, bindings, largest_vertex, instances):
     return attributes
 
 
-STAGES = ("assembly", "vertex", "clip", "viewport", "setup", "raster", "fragment", "output")
+STAGES = ("vertex", "clip", "viewport", "setup", "raster", "fragment", "output")
 stage_times = None  # set to a dict to accumulate seconds per stage (benchmarks --stages); slows draws
 
 
@@ -83,32 +83,74 @@ class _StageClock:
 BATCH_TRIANGLES = 1 << 16  # triangles per pass through the stages: memory stays bounded whatever the draw
 
 
-def draw_triangles(compiled, bindings, uniforms, sequence, mode, instances, color, depth, view, state, indexed,
-                   element_size):
-    """Draw `instances` copies of the triangles over the vertex `sequence` into the colour and depth arrays.
+@dataclass
+class Batch:
+    """One pass through the stages: `triangles` (T, 3) index the `vertex_ids` shaded for each of
+    `instances` instances from `first_instance`; `segment_of_triangle` and the fetched slots say which
+    triangles Mesa would send through its draw pipeline."""
+    vertex_ids: np.ndarray
+    triangles: np.ndarray
+    segment_of_triangle: np.ndarray
+    fetched_slots: np.ndarray
+    fetched_counts: list
+    first_instance: int
+    instances: int
 
-    The draw goes through the stages in batches of whole segments (primitive_assembly.segments) of at most
-    BATCH_TRIANGLES triangles (or instances of them), so its memory does not grow with its size; the
-    framebuffer is written in draw order either way, so the result does not depend on the batching. A draw
-    of several batches that fails part way (an error, Ctrl-C) restores the framebuffer it was drawing into."""
-    n_triangles = primitive_assembly.triangle_count(mode, len(sequence))
-    if n_triangles == 0:
-        return
-    per_instance = any(b.format.divisor for b in bindings.values())
-    segments = primitive_assembly.segments(mode, sequence, indexed, element_size, per_instance)
-    largest = int(sequence.max()) if segments.whole_range is None else segments.whole_range[1]
-    attributes = fetch_attributes(compiled.program, bindings, largest, instances)
-    batches = list(_batches(segments, n_triangles, instances))
-    saved = (color.copy(), depth.copy()) if len(batches) > 1 or compiled.debug else None
+
+class DrawPlan:
+    """Everything about a draw that does not depend on the shaders' results, reusable while the buffers and
+    the draw's arguments stay the same. The draw is split into batches of whole segments
+    (primitive_assembly.segments) of at most BATCH_TRIANGLES triangles (or instances of them), built one at
+    a time, so memory does not grow with the draw; a draw of one batch keeps it, so redrawing is cheap."""
+
+    def __init__(self, program, bindings, sequence, mode, instances, indexed, element_size):
+        self.sequence, self.mode = sequence, mode
+        self.n_triangles = primitive_assembly.triangle_count(mode, len(sequence))
+        self.attributes, self.ranges, self._kept = {}, [], None
+        if self.n_triangles == 0:
+            return
+        per_instance = any(b.format.divisor for b in bindings.values())
+        self.segments = primitive_assembly.segments(mode, sequence, indexed, element_size, per_instance)
+        whole_range = self.segments.whole_range
+        largest = int(sequence.max()) if whole_range is None else whole_range[1]
+        self.attributes = fetch_attributes(program, bindings, largest, instances)
+        self.ranges = list(_batches(self.segments, self.n_triangles, instances))
+        if len(self.ranges) == 1:
+            self._kept = self._batch(*self.ranges[0])
+
+    def __len__(self):
+        return len(self.ranges)
+
+    def __iter__(self):
+        if self._kept is not None:
+            yield self._kept
+            return
+        for batch_range in self.ranges:
+            yield self._batch(*batch_range)
+
+    def _batch(self, first_instance, n_instances, first_segment, last_segment):
+        per_segment = self.segments.per_segment
+        first = first_segment * per_segment
+        last = min(last_segment * per_segment, self.n_triangles)
+        corners = self.sequence[primitive_assembly.triangle_order(self.mode, len(self.sequence), first, last)]
+        fetched = [self.segments.fetched(s) for s in range(first_segment, last_segment)]
+        fetched_ids = np.concatenate(fetched)
+        vertex_ids, slot_of = _shaded_vertices(corners, fetched_ids)
+        return Batch(vertex_ids=vertex_ids,
+                     triangles=primitive_assembly.assemble(slot_of(corners), n_instances, len(vertex_ids)),
+                     segment_of_triangle=np.arange(first, last) // per_segment - first_segment,
+                     fetched_slots=slot_of(fetched_ids), fetched_counts=[len(f) for f in fetched],
+                     first_instance=first_instance, instances=n_instances)
+
+
+def draw_triangles(compiled, plan, uniforms, color, depth, view, state):
+    """Draw the planned triangles into the colour and depth arrays. The framebuffer is written in draw
+    order whatever the batching, so the result does not depend on it. A draw of several batches that fails
+    part way (an error, Ctrl-C) restores the framebuffer it was drawing into."""
+    saved = (color.copy(), depth.copy()) if len(plan) > 1 or compiled.debug else None
     try:
-        for first_instance, n_instances, first_segment, last_segment in batches:
-            first = first_segment * segments.per_segment
-            last = min(last_segment * segments.per_segment, n_triangles)
-            corners = sequence[primitive_assembly.triangle_order(mode, len(sequence), first, last)]
-            fetched = [segments.fetched(s) for s in range(first_segment, last_segment)]
-            segment_of_triangle = np.arange(first, last) // segments.per_segment - first_segment
-            _draw_batch(compiled, attributes, uniforms, corners, segment_of_triangle, fetched, first_instance,
-                        n_instances, color, depth, view, state)
+        for batch in plan:
+            _draw_batch(compiled, plan.attributes, uniforms, batch, color, depth, view, state)
     except BaseException:
         if saved is not None:
             color[...], depth[...] = saved
@@ -128,23 +170,22 @@ def _batches(segments, n_triangles, instances):
             yield instance, 1, first, min(first + per_batch, segments.count)
 
 
-def _draw_batch(compiled, attributes, uniforms, corners, segment_of_triangle, fetched, first_instance,
-                instances, color, depth, view, state):
-    """Triangles with vertex ids `corners` (T, 3), for `instances` instances, through every stage."""
+def _draw_batch(compiled, attributes, uniforms, batch, color, depth, view, state):
+    """One batch through every stage."""
     program = compiled.program
     clock = _StageClock() if stage_times is not None else None
-    fetched_ids = np.concatenate(fetched)
-    vertex_ids, slot_of = _shaded_vertices(corners, fetched_ids)
-    triangles = primitive_assembly.assemble(slot_of(corners), instances, len(vertex_ids))
-    clock and clock.tick("assembly")
-    positions, varyings = vertex_stage.run(compiled, attributes, uniforms, vertex_ids, first_instance, instances)
-    clock and clock.tick("vertex")
-    clipped = _segments_clipped(positions, slot_of(fetched_ids), [len(f) for f in fetched], instances,
-                                len(vertex_ids))
-    through_pipeline = clipped[:, segment_of_triangle].reshape(-1)
+    positions, varyings = vertex_stage.run(compiled, attributes, uniforms, batch.vertex_ids, batch.first_instance,
+                                           batch.instances)
+    if clock:
+        clock.tick("vertex")
+    codes = clipping.outcodes(positions)
+    clipped = _segments_clipped(codes, batch.fetched_slots, batch.fetched_counts, batch.instances,
+                                len(batch.vertex_ids))
+    through_pipeline = clipped[:, batch.segment_of_triangle].reshape(-1)
     positions, varyings, computed_in_c, triangles, through_pipeline = clipping.clip_triangles(
-        positions, varyings, triangles, through_pipeline, program.interpolation_modes)
-    clock and clock.tick("clip")
+        positions, varyings, batch.triangles, codes, through_pipeline, program.interpolation_modes)
+    if clock:
+        clock.tick("clip")
     scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
     window = viewport.to_window(positions, computed_in_c, scale, translate)
     arguments = (compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state)
@@ -177,8 +218,8 @@ def _shaded_vertices(corners, fetched_ids):
     return vertex_ids, lambda ids: np.searchsorted(vertex_ids, ids)
 
 
-def _segments_clipped(positions, fetched_slots, fetched_counts, instances, per_instance):
+def _segments_clipped(codes, fetched_slots, fetched_counts, instances, per_instance):
     """(instances, segments): did the segment fetch a vertex outside a clip plane?"""
-    outside = (clipping.outcodes(positions) != 0).reshape(instances, per_instance)[:, fetched_slots]
+    outside = (codes != 0).reshape(instances, per_instance)[:, fetched_slots]
     starts = np.concatenate([[0], np.cumsum(fetched_counts)[:-1]])
     return np.logical_or.reduceat(outside, starts, axis=1)

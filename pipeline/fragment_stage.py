@@ -14,7 +14,10 @@ each varying component's interpolation spelled out (the qualifiers are known whe
 `stage_limit` stops early, to time the stages: 1 after setup, 2 after coverage and the depth test,
 3 after the fragment shader (no writes), 4 runs everything.
 """
+import numpy as np
+
 from .clipping import FLAT, NOPERSPECTIVE, SMOOTH
+from .output_merge import write_mask
 from .vertex_stage import call_arguments, load_expression
 
 LOOP = '''
@@ -92,9 +95,7 @@ def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_a
                 out_color, alive = fragment_shader({shader_arguments})
                 if not alive or stage_limit == 3:
                     continue
-                for c in range(4):
-                    if color_mask[c]:
-                        color[py, px, c] = to_unorm8(out_color[c])
+                color[py, px] = merge(color[py, px], pack_unorm8(out_color), color_mask)
                 if depth_test and depth_write:
                     depth[py, px] = z24
 '''
@@ -149,5 +150,5 @@ def run(compiled, triangles, through_pipeline, window, varyings, uniforms, color
     compiled.run_fragment_stage(
         triangles, through_pipeline, window, varyings,
         *[uniforms[v.name] for v in program.fragment.uniforms],
-        color, depth, state.color_mask, state.cull_mode, state.front_is_ccw, state.depth_test,
-        state.depth_function, state.depth_write, stage_limit)
+        color.view(np.uint32).reshape(color.shape[:2]), depth, write_mask(state.color_mask), state.cull_mode,
+        state.front_is_ccw, state.depth_test, state.depth_function, state.depth_write, stage_limit)

@@ -325,7 +325,7 @@ def _module_source(program, key):
         "from pipeline.culling import is_front_facing, is_culled, draw_stage_culls",
         "from pipeline.interpolation import setup_deltas, plane, evaluate",
         "from pipeline.depth_test import to_z24, passes",
-        "from pipeline.output_merge import to_unorm8",
+        "from pipeline.output_merge import pack_unorm8, merge",
         "from pipeline.shader_compiler import registered_shaders",
         f"vertex_shader, fragment_shader = registered_shaders({key!r})",
         "",
@@ -406,7 +406,7 @@ def _fragment_signature(program):
     i64, boolean = numba.types.int64, numba.types.boolean
     return tuple([_array(np.int32, 2), _array(np.bool_), _array(np.float32, 2), _array(np.float32, 2)]
                  + _uniform_types(program.fragment.uniforms)
-                 + [_array(np.uint8, 3), _array(np.uint32, 2), _array(np.bool_), i64, boolean, boolean, i64,
+                 + [_array(np.uint32, 2), _array(np.uint32, 2), numba.types.uint32, i64, boolean, boolean, i64,
                     boolean, i64])
 
 

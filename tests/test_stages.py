@@ -150,7 +150,8 @@ def test_clip_triangle_against_right_plane():
     positions = np.array([[0, 0, 0, 1], [2, 0, 0, 1], [0, 1, 0, 1]], np.float32)
     colours = np.array([[0.0], [1.0], [0.5]], np.float32)
     out_pos, out_var, in_c, tris, through = clipping.clip_triangles(
-        positions, colours, np.array([[0, 1, 2]], np.int32), np.zeros(1, np.bool_), np.zeros(1, np.int8))
+        positions, colours, np.array([[0, 1, 2]], np.int32), clipping.outcodes(positions), np.zeros(1, np.bool_),
+        np.zeros(1, np.int8))
     # x = w cuts edge v0-v1 at a = (1, 0) and edge v1-v2 at b = (1, 0.5): the quad (v0, a, b, v2) is
     # fanned as (p[i-1], p[i], p[0]): (a, b, v0), (b, v2, v0)
     assert out_pos[3:].tolist() == [[1, 0, 0, 1], [1, 0.5, 0, 1]]
@@ -163,8 +164,9 @@ def test_clip_triangle_against_right_plane():
 def test_clip_rejects_and_accepts_trivially():
     positions = np.array([[2, 0, 0, 1], [3, 0, 0, 1], [2, 1, 0, 1], [0, 0, 0, 1], [0.5, 0, 0, 1], [0, 0.5, 0, 1]],
                          np.float32)
-    _, _, _, tris, _ = clipping.clip_triangles(positions, np.zeros((6, 0), np.float32),
-                                               np.array([[0, 1, 2], [3, 4, 5]], np.int32), np.zeros(2, np.bool_),
+    triangles = np.array([[0, 1, 2], [3, 4, 5]], np.int32)
+    _, _, _, tris, _ = clipping.clip_triangles(positions, np.zeros((6, 0), np.float32), triangles,
+                                               clipping.outcodes(positions), np.zeros(2, np.bool_),
                                                np.zeros(0, np.int8))
     assert tris.tolist() == [[3, 4, 5]]
 
@@ -173,7 +175,8 @@ def test_clip_behind_the_eye():
     # One vertex with w < 0 (behind the camera): the near plane z >= -w cuts both edges leaving it.
     positions = np.array([[0, 0, 0.5, 1], [0.5, 0, 0.5, 1], [0, 0, -2, -1]], np.float32)
     out_pos, _, _, tris, _ = clipping.clip_triangles(positions, np.zeros((3, 0), np.float32),
-                                                     np.array([[0, 1, 2]], np.int32), np.zeros(1, np.bool_),
+                                                     np.array([[0, 1, 2]], np.int32), clipping.outcodes(positions),
+                                                     np.zeros(1, np.bool_),
                                                      np.zeros(0, np.int8))
     assert len(tris) == 2
     new = out_pos[3:]
