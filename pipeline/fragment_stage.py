@@ -17,87 +17,95 @@ each varying component's interpolation spelled out (the qualifiers are known whe
 import numpy as np
 
 from .clipping import FLAT, NOPERSPECTIVE, SMOOTH
+from .jit import threads
 from .output_merge import write_mask
 from .vertex_stage import call_arguments, load_expression
 
 LOOP = '''
-@kernel
+@parallel_kernel
 def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_arguments}color, depth,
-                       color_mask, cull_mode, front_is_ccw, depth_test, depth_function, depth_write, stage_limit):
+                       color_mask, cull_mode, front_is_ccw, depth_test, depth_function, depth_write, stage_limit,
+                       n_threads):
 {uniform_loads}
     height, width = color.shape[0], color.shape[1]
     half = np.float32(0.5)
     one = np.float32(1.0)
     zero = np.float32(0.0)
-    for t in range(triangles.shape[0]):
-        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-        finite = True
-        for i in (i0, i1, i2):
-            for c in range(4):
-                finite = finite and np.isfinite(window[i, c])
-        if not finite:
-            continue
-        if cull_mode != 0 and through_pipeline[t] and draw_stage_culls(
-                window[i0, 0], window[i0, 1], window[i1, 0], window[i1, 1], window[i2, 0], window[i2, 1],
-                cull_mode, front_is_ccw):
-            continue
-        sx0, sy0 = snap(window[i0, 0]), snap(window[i0, 1])
-        sx1, sy1 = snap(window[i1, 0]), snap(window[i1, 1])
-        sx2, sy2 = snap(window[i2, 0]), snap(window[i2, 1])
-        area = signed_area(sx0, sy0, sx1, sy1, sx2, sy2)
-        if area == 0:
-            continue
-        gl_FrontFacing = is_front_facing(area, front_is_ccw)
-        if is_culled(gl_FrontFacing, cull_mode):
-            continue
-        if area < 0:  # llvmpipe sets up (v1, v0, v2), keeping the last (provoking) vertex
-            i0, i1 = i1, i0
-            sx0, sy0, sx1, sy1 = sx1, sy1, sx0, sy0
-        c0, dcdx0, dcdy0 = edge_setup(sx0, sy0, sx1, sy1)
-        c1, dcdx1, dcdy1 = edge_setup(sx1, sy1, sx2, sy2)
-        c2, dcdx2, dcdy2 = edge_setup(sx2, sy2, sx0, sy0)
-        px_first, px_last = pixel_bounds(sx0, sx1, sx2, width)
-        py_first, py_last = pixel_bounds(sy0, sy1, sy2, height)
-        if px_first > px_last or py_first > py_last:
-            continue
-        planes_ready = False
-        z_a0 = z_dadx = z_dady = w_a0 = w_dadx = w_dady = zero
-{plane_defaults}
-        for py in range(py_first, py_last + 1):
-            first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, px_first, px_last)
-            if first > last and (planes_ready or stage_limit > 1):
+    for part in prange(n_threads):  # each thread owns every n_threads-th band of rows, and sees every triangle
+        for t in range(triangles.shape[0]):
+            i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+            finite = True
+            for i in (i0, i1, i2):
+                for c in range(4):
+                    finite = finite and np.isfinite(window[i, c])
+            if not finite:
                 continue
-            if not planes_ready:  # plane equations only for triangles that cover a pixel
-                planes_ready = True
-                x0, y0 = window[i0, 0], window[i0, 1]
-                dx01, dy01, dx20, dy20 = setup_deltas(x0, y0, window[i1, 0], window[i1, 1],
-                                                      window[i2, 0], window[i2, 1])
-                z_a0, z_dadx, z_dady = plane(window[i0, 2], window[i1, 2], window[i2, 2],
-                                             x0, y0, dx01, dy01, dx20, dy20)
-                w_a0, w_dadx, w_dady = plane(window[i0, 3], window[i1, 3], window[i2, 3],
-                                             x0, y0, dx01, dy01, dx20, dy20)
+            sy0, sy1, sy2 = snap(window[i0, 1]), snap(window[i1, 1]), snap(window[i2, 1])
+            py_first, py_last = pixel_bounds(sy0, sy1, sy2, height)
+            if not owns_rows(part, n_threads, py_first, py_last):
+                continue
+            if cull_mode != 0 and through_pipeline[t] and draw_stage_culls(
+                    window[i0, 0], window[i0, 1], window[i1, 0], window[i1, 1], window[i2, 0], window[i2, 1],
+                    cull_mode, front_is_ccw):
+                continue
+            sx0, sx1, sx2 = snap(window[i0, 0]), snap(window[i1, 0]), snap(window[i2, 0])
+            area = signed_area(sx0, sy0, sx1, sy1, sx2, sy2)
+            if area == 0:
+                continue
+            gl_FrontFacing = is_front_facing(area, front_is_ccw)
+            if is_culled(gl_FrontFacing, cull_mode):
+                continue
+            if area < 0:  # llvmpipe sets up (v1, v0, v2), keeping the last (provoking) vertex
+                i0, i1 = i1, i0
+                sx0, sy0, sx1, sy1 = sx1, sy1, sx0, sy0
+            c0, dcdx0, dcdy0 = edge_setup(sx0, sy0, sx1, sy1)
+            c1, dcdx1, dcdy1 = edge_setup(sx1, sy1, sx2, sy2)
+            c2, dcdx2, dcdy2 = edge_setup(sx2, sy2, sx0, sy0)
+            px_first, px_last = pixel_bounds(sx0, sx1, sx2, width)
+            if px_first > px_last:
+                continue
+            planes_ready = False
+            z_a0 = z_dadx = z_dady = w_a0 = w_dadx = w_dady = zero
+{plane_defaults}
+            for band in range(py_first >> BAND_BITS, (py_last >> BAND_BITS) + 1):
+                if band % n_threads != part or (planes_ready and stage_limit == 1):
+                    continue
+                for py in range(max(py_first, band << BAND_BITS), min(py_last, ((band + 1) << BAND_BITS) - 1) + 1):
+                    first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py,
+                                               px_first, px_last)
+                    if first > last and (planes_ready or stage_limit > 1):
+                        continue
+                    if not planes_ready:  # plane equations only for triangles that cover a pixel
+                        planes_ready = True
+                        x0, y0 = window[i0, 0], window[i0, 1]
+                        dx01, dy01, dx20, dy20 = setup_deltas(x0, y0, window[i1, 0], window[i1, 1],
+                                                              window[i2, 0], window[i2, 1])
+                        z_a0, z_dadx, z_dady = plane(window[i0, 2], window[i1, 2], window[i2, 2],
+                                                     x0, y0, dx01, dy01, dx20, dy20)
+                        w_a0, w_dadx, w_dady = plane(window[i0, 3], window[i1, 3], window[i2, 3],
+                                                     x0, y0, dx01, dy01, dx20, dy20)
 {plane_setup}
-            if stage_limit == 1:
-                break
-            fy = np.float32(py)
-            for px in range(first, last + 1):
-                fx = np.float32(px)
-                z = evaluate(z_a0, z_dadx, z_dady, fx, fy)
-                z24 = to_z24(z)
-                if depth_test and not passes(depth_function, z24, depth[py, px]):
-                    continue
-                if stage_limit == 2:
-                    continue
-                inverse_w = evaluate(w_a0, w_dadx, w_dady, fx, fy)
-                w = one / inverse_w
+                    if stage_limit == 1:
+                        break
+                    fy = np.float32(py)
+                    for px in range(first, last + 1):
+                        fx = np.float32(px)
+                        z = evaluate(z_a0, z_dadx, z_dady, fx, fy)
+                        z24 = to_z24(z)
+                        if depth_test and not passes(depth_function, z24, depth[py, px]):
+                            continue
+                        if stage_limit == 2:
+                            continue
+                        inverse_w = evaluate(w_a0, w_dadx, w_dady, fx, fy)
+                        w = one / inverse_w
 {interpolate}
 {input_loads}
-                out_color, alive = fragment_shader({shader_arguments})
-                if not alive or stage_limit == 3:
-                    continue
-                color[py, px] = merge(color[py, px], pack_unorm8(out_color), color_mask)
-                if depth_test and depth_write:
-                    depth[py, px] = z24
+                        out_color, alive = fragment_shader({shader_arguments})
+                        if not alive or stage_limit == 3:
+                            continue
+                        color[py, px] = merge(color[py, px], pack_unorm8(out_color), color_mask)
+                        if depth_test and depth_write:
+                            depth[py, px] = z24
 '''
 
 
@@ -106,18 +114,19 @@ def _plane_code(program):
     defaults, setup, interpolate = [], [], []
     for k, mode in enumerate(program.interpolation_modes):
         if mode == FLAT:
-            defaults.append(f"        a{k} = zero")
-            setup.append(f"                a{k} = varyings[i2, {k}]")
-            interpolate.append(f"                v{k} = a{k}")
+            defaults.append(f"            a{k} = zero")
+            setup.append(f"                        a{k} = varyings[i2, {k}]")
+            interpolate.append(f"                        v{k} = a{k}")
             continue
-        defaults.append(f"        a{k} = dx{k} = dy{k} = zero")
+        defaults.append(f"            a{k} = dx{k} = dy{k} = zero")
         if mode == SMOOTH:
             corners = ", ".join(f"varyings[{i}, {k}] * window[{i}, 3]" for i in ("i0", "i1", "i2"))
         else:
             assert mode == NOPERSPECTIVE
             corners = ", ".join(f"varyings[{i}, {k}]" for i in ("i0", "i1", "i2"))
-        setup.append(f"                a{k}, dx{k}, dy{k} = plane({corners}, x0, y0, dx01, dy01, dx20, dy20)")
-        interpolate.append(f"                v{k} = evaluate(a{k}, dx{k}, dy{k}, fx, fy)" + (" * w" if mode == SMOOTH else ""))
+        setup.append(f"                        a{k}, dx{k}, dy{k} = plane({corners}, x0, y0, dx01, dy01, dx20, dy20)")
+        interpolate.append(f"                        v{k} = evaluate(a{k}, dx{k}, dy{k}, fx, fy)"
+                           + (" * w" if mode == SMOOTH else ""))
     return defaults, setup, interpolate
 
 
@@ -128,19 +137,19 @@ def generate_loop(program):
     inputs = []
     for v in shader.inputs:
         if v.name == "gl_FragCoord":
-            inputs.append("                gl_FragCoord = vec4(fx + half, fy + half, z, inverse_w)")
+            inputs.append("                        gl_FragCoord = vec4(fx + half, fy + half, z, inverse_w)")
         elif v.name in offsets:
             components = [f"v{offsets[v.name] + i}" for i in range(v.size)]
-            inputs.append(f"                {v.name} = " + (components[0] if v.type == "float" else
-                                                            f"{v.type}({', '.join(components)})"))
+            inputs.append(f"                        {v.name} = " + (components[0] if v.type == "float" else
+                                                                    f"{v.type}({', '.join(components)})"))
     defaults, setup, interpolate = _plane_code(program)
     return LOOP.format(
         uniform_arguments="".join(f"u_{v.name}, " for v in shader.uniforms),
         uniform_loads="\n".join(uniforms) or "    pass",
-        plane_defaults="\n".join(defaults) or "        pass",
-        plane_setup="\n".join(setup) or "                pass",
-        interpolate="\n".join(interpolate) or "                pass",
-        input_loads="\n".join(inputs) or "                pass",
+        plane_defaults="\n".join(defaults) or "            pass",
+        plane_setup="\n".join(setup) or "                        pass",
+        interpolate="\n".join(interpolate) or "                        pass",
+        input_loads="\n".join(inputs) or "                        pass",
         shader_arguments=call_arguments(shader),
     )
 
@@ -151,4 +160,5 @@ def run(compiled, triangles, through_pipeline, window, varyings, uniforms, color
         triangles, through_pipeline, window, varyings,
         *[uniforms[v.name] for v in program.fragment.uniforms],
         color.view(np.uint32).reshape(color.shape[:2]), depth, write_mask(state.color_mask), state.cull_mode,
-        state.front_is_ccw, state.depth_test, state.depth_function, state.depth_write, stage_limit)
+        state.front_is_ccw, state.depth_test, state.depth_function, state.depth_write, stage_limit,
+        1 if compiled.debug else threads())

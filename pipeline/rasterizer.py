@@ -70,3 +70,20 @@ def covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first
     first, last = edge_span(c0, dcdx0, dcdy0, py, first, last)
     first, last = edge_span(c1, dcdx1, dcdy1, py, first, last)
     return edge_span(c2, dcdx2, dcdy2, py, first, last)
+
+
+BAND_BITS = 4  # rows are dealt to threads in bands of 16
+
+
+@kernel
+def owns_rows(part, n_parts, first_row, last_row):
+    """Does thread `part` of `n_parts` own a band of rows first_row..last_row? (bands are dealt in turn)"""
+    if first_row > last_row:
+        return False
+    first_band, last_band = first_row >> BAND_BITS, last_row >> BAND_BITS
+    if last_band - first_band + 1 >= n_parts:
+        return True
+    for band in range(first_band, last_band + 1):
+        if band % n_parts == part:
+            return True
+    return False

@@ -320,8 +320,9 @@ def _module_source(program, key):
         "from pipeline.glsl import vec2, vec3, vec4",
         "from pipeline.glsl import " + ", ".join(sorted(
             {f"load_{t}" for t in glsl.TYPES} | {f"store_{t}" for t in glsl.TYPES if t in ("float",) or t.startswith("vec")})),
-        "from pipeline.jit import kernel",
-        "from pipeline.rasterizer import snap, signed_area, edge_setup, pixel_bounds, covered_span",
+        "from numba import prange",
+        "from pipeline.jit import kernel, parallel_kernel",
+        "from pipeline.rasterizer import snap, signed_area, edge_setup, pixel_bounds, covered_span, owns_rows, BAND_BITS",
         "from pipeline.culling import is_front_facing, is_culled, draw_stage_culls",
         "from pipeline.interpolation import setup_deltas, plane, evaluate",
         "from pipeline.depth_test import to_z24, passes",
@@ -354,7 +355,7 @@ def compile_program(program, debug=False):
     if debug:
         namespace = {"__name__": f"pipeline_debug_{name}"}
         _registry[key + "-debug"] = (python_shader(program.vertex), python_shader(program.fragment))
-        source = _module_source(program, key + "-debug").replace("@kernel\n", "")
+        source = _module_source(program, key + "-debug").replace("@kernel\n", "").replace("@parallel_kernel\n", "")
         exec(compile(source, f"<debug {name}>", "exec"), namespace)
         return CompiledProgram(program, namespace["run_vertex_shader"], namespace["run_fragment_stage"], True)
     if key not in _registry:
@@ -407,7 +408,7 @@ def _fragment_signature(program):
     return tuple([_array(np.int32, 2), _array(np.bool_), _array(np.float32, 2), _array(np.float32, 2)]
                  + _uniform_types(program.fragment.uniforms)
                  + [_array(np.uint32, 2), _array(np.uint32, 2), numba.types.uint32, i64, boolean, boolean, i64,
-                    boolean, i64])
+                    boolean, i64, i64])
 
 
 _REASONS = [r"raised a specific error:\s*\n\s*(?:\w+Error: )?(.+)", r"(Untyped global name .+)",
