@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import culling, depth_test, primitive_assembly, shader_compiler
+from . import culling, depth_test, output_merge, primitive_assembly, shader_compiler
 from .draw import DrawError, DrawPlan, FragmentState, draw_triangles, vertex_sequence
 from .formats import BufferFormat, Field, FormatError, parse_format
 
@@ -353,14 +353,14 @@ class Framebuffer:
             x, y, w, h = (0, 0, *viewport) if len(viewport) == 2 else viewport
             rows = slice(max(y, 0), max(min(y + h, self.height), 0))
             cols = slice(max(x, 0), max(min(x + w, self.width), 0))
-        bytes_ = np.array([_float_to_unorm8(v) for v in (red, green, blue, alpha)], np.uint8)
+        packed = np.array([_float_to_unorm8(v) for v in (red, green, blue, alpha)], np.uint8).view(np.uint32)[0]
+        mask = output_merge.write_mask(self.color_mask)
         for attachment in self.color_attachments:
-            if all(self.color_mask):
-                attachment.array[rows, cols] = bytes_
+            pixels = attachment.array.view(np.uint32)[rows, cols, 0]  # packed RGBA8
+            if mask == 0xFFFFFFFF:
+                pixels.fill(packed)
             else:
-                for c in range(4):
-                    if self.color_mask[c]:
-                        attachment.array[rows, cols, c] = bytes_[c]
+                pixels[...] = (pixels & ~mask) | (packed & mask)
         if self.depth_attachment is not None and self.depth_mask:
             self.depth_attachment.array[rows, cols] = depth_test.clear_value(depth)
 

@@ -288,9 +288,14 @@ CACHE_DIR = Path(os.environ.get("PIPELINE_CACHE_DIR", Path(__file__).resolve().p
 _registry = {}   # module key -> (vertex dispatcher, fragment dispatcher), read by the generated modules
 
 
+# Modules the generated loops never call: editing them need not recompile every program.
+_NOT_IN_LOOPS = {"__init__.py", "__main__.py", "context.py", "draw.py", "formats.py", "compare.py", "scene.py",
+                 "fuzz.py", "reference.py"}
+
+
 def _pipeline_fingerprint():
     digest = hashlib.sha256(numba.__version__.encode())
-    for path in sorted(Path(__file__).parent.glob("*.py")):
+    for path in sorted(p for p in Path(__file__).parent.glob("*.py") if p.name not in _NOT_IN_LOOPS):
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()
