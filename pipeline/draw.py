@@ -179,11 +179,16 @@ def _draw_batch(compiled, attributes, uniforms, batch, color, depth, view, state
     if clock:
         clock.tick("vertex")
     codes = clipping.outcodes(positions)
-    clipped = _segments_clipped(codes, batch.fetched_slots, batch.fetched_counts, batch.instances,
-                                len(batch.vertex_ids))
-    through_pipeline = clipped[:, batch.segment_of_triangle].reshape(-1)
-    positions, varyings, computed_in_c, triangles, through_pipeline = clipping.clip_triangles(
-        positions, varyings, batch.triangles, codes, through_pipeline, program.interpolation_modes)
+    if codes.any():  # some vertex is outside a clip plane: Mesa's pipeline and the clipper
+        clipped = _segments_clipped(codes, batch.fetched_slots, batch.fetched_counts, batch.instances,
+                                    len(batch.vertex_ids))
+        through_pipeline = clipped[:, batch.segment_of_triangle].reshape(-1)
+        positions, varyings, computed_in_c, triangles, through_pipeline = clipping.clip_triangles(
+            positions, varyings, batch.triangles, codes, through_pipeline, program.interpolation_modes)
+    else:
+        triangles = batch.triangles
+        computed_in_c = np.zeros(len(positions), np.bool_)
+        through_pipeline = np.zeros(len(triangles), np.bool_)
     if clock:
         clock.tick("clip")
     scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))

@@ -11,8 +11,9 @@ triangle, coverage per pixel, then the fragment shader and the per-fragment oper
 The generic parts are the functions of rasterizer.py, culling.py, interpolation.py, depth_test.py and
 output_merge.py; this module writes the loop that calls them around the program's fragment shader, with
 each varying component's interpolation spelled out (the qualifiers are known when the program is made).
-`stage_limit` stops early, to time the stages: 1 after setup, 2 after coverage and the depth test,
-3 after the fragment shader (no writes), 4 runs everything.
+Each covered row span is interpolated first, as float32 arrays in a loop LLVM vectorizes, then walked
+fragment by fragment. `stage_limit` stops early, to time the stages: 1 after setup, 2 after coverage,
+interpolation and the depth test, 3 after the fragment shader (no writes), 4 runs everything.
 """
 import numpy as np
 
@@ -32,6 +33,10 @@ def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_a
     one = np.float32(1.0)
     zero = np.float32(0.0)
     for part in prange(n_threads):  # each thread owns every n_threads-th band of rows, and sees every triangle
+        span_z = np.empty(width, np.float32)
+        span_z24 = np.empty(width, np.uint32)
+        span_inverse_w = np.empty(width, np.float32)
+{span_arrays}
         for t in range(triangles.shape[0]):
             i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
             finite = True
@@ -71,8 +76,12 @@ def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_a
                 if band % n_threads != part or (planes_ready and stage_limit == 1):
                     continue
                 for py in range(max(py_first, band << BAND_BITS), min(py_last, ((band + 1) << BAND_BITS) - 1) + 1):
-                    first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py,
-                                               px_first, px_last)
+                    if px_last - px_first < NARROW:  # a few pixels: testing them beats dividing
+                        first, last = covered_span_narrow(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2,
+                                                          py, px_first, px_last)
+                    else:
+                        first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py,
+                                                   px_first, px_last)
                     if first > last and (planes_ready or stage_limit > 1):
                         continue
                     if not planes_ready:  # plane equations only for triangles that cover a pixel
@@ -88,17 +97,26 @@ def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_a
                     if stage_limit == 1:
                         break
                     fy = np.float32(py)
-                    for px in range(first, last + 1):
-                        fx = np.float32(px)
+                    for i in range(last - first + 1):  # the span's depth and varyings, as arrays (SIMD)
+                        fx = np.float32(first + i)
                         z = evaluate(z_a0, z_dadx, z_dady, fx, fy)
-                        z24 = to_z24(z)
+                        span_z[i] = z
+                        span_z24[i] = to_z24(z)
+                        inverse_w = evaluate(w_a0, w_dadx, w_dady, fx, fy)
+                        span_inverse_w[i] = inverse_w
+                        w = one / inverse_w
+{interpolate}
+                    for i in range(last - first + 1):  # then each fragment: depth test, shader, output
+                        px = first + i
+                        z24 = span_z24[i]
                         if depth_test and not passes(depth_function, z24, depth[py, px]):
                             continue
                         if stage_limit == 2:
                             continue
-                        inverse_w = evaluate(w_a0, w_dadx, w_dady, fx, fy)
-                        w = one / inverse_w
-{interpolate}
+                        fx = np.float32(px)
+                        z = span_z[i]
+                        inverse_w = span_inverse_w[i]
+{varying_loads}
 {input_loads}
                         out_color, alive = fragment_shader({shader_arguments})
                         if not alive or stage_limit == 3:
@@ -110,24 +128,27 @@ def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_a
 
 
 def _plane_code(program):
-    """Source for each varying component k: its default, its plane setup and its per-pixel value."""
-    defaults, setup, interpolate = [], [], []
+    """Source for each varying component k: its default, its plane setup, its span array and values."""
+    code = {"defaults": [], "setup": [], "span_arrays": [], "interpolate": [], "varying_loads": []}
     for k, mode in enumerate(program.interpolation_modes):
         if mode == FLAT:
-            defaults.append(f"            a{k} = zero")
-            setup.append(f"                        a{k} = varyings[i2, {k}]")
-            interpolate.append(f"                        v{k} = a{k}")
+            code["defaults"].append(f"            a{k} = zero")
+            code["setup"].append(f"                        a{k} = varyings[i2, {k}]")
+            code["varying_loads"].append(f"                        v{k} = a{k}")
             continue
-        defaults.append(f"            a{k} = dx{k} = dy{k} = zero")
+        code["defaults"].append(f"            a{k} = dx{k} = dy{k} = zero")
         if mode == SMOOTH:
             corners = ", ".join(f"varyings[{i}, {k}] * window[{i}, 3]" for i in ("i0", "i1", "i2"))
         else:
             assert mode == NOPERSPECTIVE
             corners = ", ".join(f"varyings[{i}, {k}]" for i in ("i0", "i1", "i2"))
-        setup.append(f"                        a{k}, dx{k}, dy{k} = plane({corners}, x0, y0, dx01, dy01, dx20, dy20)")
-        interpolate.append(f"                        v{k} = evaluate(a{k}, dx{k}, dy{k}, fx, fy)"
-                           + (" * w" if mode == SMOOTH else ""))
-    return defaults, setup, interpolate
+        code["setup"].append(f"                        a{k}, dx{k}, dy{k} = plane({corners}, x0, y0, dx01, dy01, "
+                             "dx20, dy20)")
+        code["span_arrays"].append(f"        span_v{k} = np.empty(width, np.float32)")
+        code["interpolate"].append(f"                        span_v{k}[i] = evaluate(a{k}, dx{k}, dy{k}, fx, fy)"
+                                   + (" * w" if mode == SMOOTH else ""))
+        code["varying_loads"].append(f"                        v{k} = span_v{k}[i]")
+    return code
 
 
 def generate_loop(program):
@@ -142,13 +163,15 @@ def generate_loop(program):
             components = [f"v{offsets[v.name] + i}" for i in range(v.size)]
             inputs.append(f"                        {v.name} = " + (components[0] if v.type == "float" else
                                                                     f"{v.type}({', '.join(components)})"))
-    defaults, setup, interpolate = _plane_code(program)
+    code = _plane_code(program)
     return LOOP.format(
         uniform_arguments="".join(f"u_{v.name}, " for v in shader.uniforms),
         uniform_loads="\n".join(uniforms) or "    pass",
-        plane_defaults="\n".join(defaults) or "            pass",
-        plane_setup="\n".join(setup) or "                        pass",
-        interpolate="\n".join(interpolate) or "                        pass",
+        plane_defaults="\n".join(code["defaults"]) or "            pass",
+        plane_setup="\n".join(code["setup"]) or "                        pass",
+        span_arrays="\n".join(code["span_arrays"]) or "        pass",
+        interpolate="\n".join(code["interpolate"]) or "                        pass",
+        varying_loads="\n".join(code["varying_loads"]) or "                        pass",
         input_loads="\n".join(inputs) or "                        pass",
         shader_arguments=call_arguments(shader),
     )

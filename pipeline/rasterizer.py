@@ -72,6 +72,28 @@ def covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first
     return edge_span(c2, dcdx2, dcdy2, py, first, last)
 
 
+NARROW = 8  # boxes narrower than this find their spans by testing pixels
+
+
+@kernel
+def covered_span_narrow(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, last):
+    """covered_span by testing each pixel of first..last (a triangle's covered pixels in a row are
+    contiguous, since it is convex)."""
+    e0 = c0 + dcdy0 * FIXED_ONE * py - dcdx0 * FIXED_ONE * first
+    e1 = c1 + dcdy1 * FIXED_ONE * py - dcdx1 * FIXED_ONE * first
+    e2 = c2 + dcdy2 * FIXED_ONE * py - dcdx2 * FIXED_ONE * first
+    low, high = 1, 0
+    for px in range(first, last + 1):
+        if e0 > 0 and e1 > 0 and e2 > 0:
+            if low > high:
+                low = px
+            high = px
+        e0 -= dcdx0 * FIXED_ONE
+        e1 -= dcdx1 * FIXED_ONE
+        e2 -= dcdx2 * FIXED_ONE
+    return low, high
+
+
 BAND_BITS = 4  # rows are dealt to threads in bands of 16
 
 

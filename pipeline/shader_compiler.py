@@ -327,7 +327,8 @@ def _module_source(program, key):
             {f"load_{t}" for t in glsl.TYPES} | {f"store_{t}" for t in glsl.TYPES if t in ("float",) or t.startswith("vec")})),
         "from numba import prange",
         "from pipeline.jit import kernel, parallel_kernel",
-        "from pipeline.rasterizer import snap, signed_area, edge_setup, pixel_bounds, covered_span, owns_rows, BAND_BITS",
+        "from pipeline.rasterizer import snap, signed_area, edge_setup, pixel_bounds, covered_span, "
+        "covered_span_narrow, owns_rows, BAND_BITS, NARROW",
         "from pipeline.culling import is_front_facing, is_culled, draw_stage_culls",
         "from pipeline.interpolation import setup_deltas, plane, evaluate",
         "from pipeline.depth_test import to_z24, passes",
