@@ -354,7 +354,7 @@ class Framebuffer:
             rows = slice(max(y, 0), max(min(y + h, self.height), 0))
             cols = slice(max(x, 0), max(min(x + w, self.width), 0))
         packed = np.array([_float_to_unorm8(v) for v in (red, green, blue, alpha)], np.uint8).view(np.uint32)[0]
-        mask = output_merge.write_mask(self.color_mask)
+        mask = output_merge.write_mask(tuple(bool(c) for c in self.color_mask))
         for attachment in self.color_attachments:
             pixels = attachment.array.view(np.uint32)[rows, cols, 0]  # packed RGBA8
             if mask == 0xFFFFFFFF:
@@ -513,12 +513,12 @@ class Context:
             depth_test=bool(self._flags & DEPTH_TEST) and has_depth,
             depth_function=depth_test.FUNCTIONS[self._depth_func],
             depth_write=bool(fbo.depth_mask),
-            color_mask=np.array(fbo.color_mask, np.bool_))
+            color_mask=tuple(bool(c) for c in fbo.color_mask))
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
         program = vao.program
         try:
             draw_triangles(program._compiled, vao._plan(mode, vertices, first, instances), program._uniform_storage,
-                           fbo.color_attachments[0].array, depth, fbo.viewport, state)
+                           fbo.color_attachments[0].array, depth, tuple(fbo.viewport), state)
         except DrawError as error:
             raise Error(f"render: {error}") from None
 

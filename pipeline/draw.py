@@ -22,7 +22,7 @@ class FragmentState:
     depth_test: bool
     depth_function: int
     depth_write: bool
-    color_mask: np.ndarray
+    color_mask: tuple
 
 
 def vertex_sequence(index_data, element_size, first, count):
@@ -136,7 +136,7 @@ class DrawPlan:
         fetched = [self.segments.fetched(s) for s in range(first_segment, last_segment)]
         fetched_ids = np.concatenate(fetched)
         vertex_ids, slot_of = _shaded_vertices(corners, fetched_ids)
-        return Batch(vertex_ids=vertex_ids,
+        return Batch(vertex_ids=vertex_ids.astype(np.int32),
                      triangles=primitive_assembly.assemble(slot_of(corners), n_instances, len(vertex_ids)),
                      segment_of_triangle=np.arange(first, last) // per_segment - first_segment,
                      fetched_slots=slot_of(fetched_ids), fetched_counts=[len(f) for f in fetched],

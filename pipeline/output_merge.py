@@ -2,6 +2,7 @@
 round_half_even(float32(c * 255)), saturated to [0, 255]; NaN gives 0. No clamp before the multiply.
 The four bytes are written as one little-endian uint32 (R in the low byte), under the colour mask."""
 import sys
+from functools import lru_cache
 
 import numpy as np
 
@@ -28,6 +29,7 @@ def pack_unorm8(color):
             | (to_unorm8(color.w) << np.uint32(24)))
 
 
+@lru_cache(maxsize=16)
 def write_mask(color_mask):
     """The colour mask (r, g, b, a booleans) as a uint32 bit mask over packed RGBA8."""
     return np.uint32(sum(0xFF << (8 * c) for c in range(4) if color_mask[c]))

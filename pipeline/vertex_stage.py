@@ -41,7 +41,7 @@ def generate_loop(program):
 
 
 def run(compiled, attributes, uniforms, vertex_ids, first_instance, instances):
-    """Shade len(vertex_ids) vertices for each of `instances` instances from `first_instance`.
+    """Shade len(vertex_ids) vertices (int32 ids) for each of `instances` instances from `first_instance`.
     `attributes[name]` is (array, divisor) with the array already in the shader's component count and
     flattened; returns (positions (S, 4), varyings (S, K))."""
     program = compiled.program
@@ -49,7 +49,7 @@ def run(compiled, attributes, uniforms, vertex_ids, first_instance, instances):
     n_slots = n_per_instance * instances
     positions = np.empty(n_slots * 4, np.float32)
     varyings = np.empty(n_slots * program.varying_width, np.float32)
-    arguments = [n_slots, max(n_per_instance, 1), first_instance, vertex_ids.astype(np.int32)]
+    arguments = [n_slots, max(n_per_instance, 1), first_instance, vertex_ids]
     for variable in program.vertex.inputs:
         if variable.name in ("gl_VertexID", "gl_InstanceID"):
             continue

@@ -5,6 +5,8 @@ shared/reference/llvmpipe-22.3.md): vertices straight from the vertex shader get
 `fma(x * (1/w), scale, translate)`, vertices made by the clipper get C's `x * oow * scale + translate`,
 every step rounded to float32 (draw_pipe_clip.c interp).
 """
+from functools import lru_cache
+
 import numpy as np
 from .jit import kernel
 
@@ -23,6 +25,7 @@ def clamp_viewport(viewport):
             min(max(width, 0), MAX_VIEWPORT_SIZE), min(max(height, 0), MAX_VIEWPORT_SIZE))
 
 
+@lru_cache(maxsize=64)
 def viewport_transform_constants(viewport, depth_range=(0.0, 1.0)):
     """(scale, translate) float32 triples for a viewport (x, y, width, height), as st_atom_viewport.c
     computes them in float: scale = width * 0.5, translate = x + width * 0.5."""
