@@ -129,6 +129,26 @@ def outcodes(positions):
 
 
 @kernel
+def through_pipeline(codes, fetched_slots, fetched_starts, segment_of_triangle, instances, per_instance):
+    """Which triangles Mesa sends through its draw pipeline: those of a segment that fetched a vertex
+    outside a clip plane (see primitive_assembly.segments), for each instance."""
+    n_segments = len(fetched_starts) - 1
+    outside = np.zeros((instances, n_segments), np.bool_)
+    for i in range(instances):
+        for s in range(n_segments):
+            for k in range(fetched_starts[s], fetched_starts[s + 1]):
+                if codes[i * per_instance + fetched_slots[k]] != 0:
+                    outside[i, s] = True
+                    break
+    n = len(segment_of_triangle)
+    result = np.empty(instances * n, np.bool_)
+    for i in range(instances):
+        for t in range(n):
+            result[i * n + t] = outside[i, segment_of_triangle[t]]
+    return result
+
+
+@kernel
 def clip_triangles(positions, varyings, triangles, codes, through_pipeline, modes):
     """Clip every triangle (`codes`: the vertices' outcodes). Returns (positions, varyings, computed_in_c,
     triangles, through_pipeline) of the clipped draw; through_pipeline marks the triangles that Mesa sends

@@ -81,6 +81,7 @@ class _StageClock:
 
 
 BATCH_TRIANGLES = 1 << 16  # triangles per pass through the stages: memory stays bounded whatever the draw
+KEPT_PLAN_TRIANGLES = 1 << 21  # draws up to this size keep their batches for the next frame (about 50 MiB)
 
 
 @dataclass
@@ -91,8 +92,8 @@ class Batch:
     vertex_ids: np.ndarray
     triangles: np.ndarray
     segment_of_triangle: np.ndarray
-    fetched_slots: np.ndarray
-    fetched_counts: list
+    fetched_slots: np.ndarray     # the vertices each segment fetches, segment after segment
+    fetched_starts: np.ndarray    # where each segment's run of fetched_slots starts (and a last end)
     first_instance: int
     instances: int
 
@@ -101,12 +102,13 @@ class DrawPlan:
     """Everything about a draw that does not depend on the shaders' results, reusable while the buffers and
     the draw's arguments stay the same. The draw is split into batches of whole segments
     (primitive_assembly.segments) of at most BATCH_TRIANGLES triangles (or instances of them), built one at
-    a time, so memory does not grow with the draw; a draw of one batch keeps it, so redrawing is cheap."""
+    a time, so memory does not grow with the draw; a draw of up to KEPT_PLAN_TRIANGLES keeps them, so that
+    redrawing it is cheap."""
 
     def __init__(self, program, bindings, sequence, mode, instances, indexed, element_size):
         self.sequence, self.mode = sequence, mode
         self.n_triangles = primitive_assembly.triangle_count(mode, len(sequence))
-        self.attributes, self.ranges, self._kept = {}, [], None
+        self.attributes, self.ranges, self._kept = {}, [], []
         if self.n_triangles == 0:
             return
         per_instance = any(b.format.divisor for b in bindings.values())
@@ -115,15 +117,15 @@ class DrawPlan:
         largest = int(sequence.max()) if whole_range is None else whole_range[1]
         self.attributes = fetch_attributes(program, bindings, largest, instances)
         self.ranges = list(_batches(self.segments, self.n_triangles, instances))
-        if len(self.ranges) == 1:
-            self._kept = self._batch(*self.ranges[0])
+        if self.n_triangles * instances <= KEPT_PLAN_TRIANGLES:
+            self._kept = [self._batch(*batch_range) for batch_range in self.ranges]
 
     def __len__(self):
         return len(self.ranges)
 
     def __iter__(self):
-        if self._kept is not None:
-            yield self._kept
+        if self._kept:
+            yield from self._kept
             return
         for batch_range in self.ranges:
             yield self._batch(*batch_range)
@@ -139,7 +141,8 @@ class DrawPlan:
         return Batch(vertex_ids=vertex_ids.astype(np.int32),
                      triangles=primitive_assembly.assemble(slot_of(corners), n_instances, len(vertex_ids)),
                      segment_of_triangle=np.arange(first, last) // per_segment - first_segment,
-                     fetched_slots=slot_of(fetched_ids), fetched_counts=[len(f) for f in fetched],
+                     fetched_slots=slot_of(fetched_ids),
+                     fetched_starts=np.cumsum([0] + [len(f) for f in fetched]),
                      first_instance=first_instance, instances=n_instances)
 
 
@@ -180,9 +183,8 @@ def _draw_batch(compiled, attributes, uniforms, batch, color, depth, view, state
         clock.tick("vertex")
     codes = clipping.outcodes(positions)
     if codes.any():  # some vertex is outside a clip plane: Mesa's pipeline and the clipper
-        clipped = _segments_clipped(codes, batch.fetched_slots, batch.fetched_counts, batch.instances,
-                                    len(batch.vertex_ids))
-        through_pipeline = clipped[:, batch.segment_of_triangle].reshape(-1)
+        through_pipeline = clipping.through_pipeline(codes, batch.fetched_slots, batch.fetched_starts,
+                                                     batch.segment_of_triangle, batch.instances, len(batch.vertex_ids))
         positions, varyings, computed_in_c, triangles, through_pipeline = clipping.clip_triangles(
             positions, varyings, batch.triangles, codes, through_pipeline, program.interpolation_modes)
     else:
@@ -221,10 +223,3 @@ def _shaded_vertices(corners, fetched_ids):
         return local + low, lambda ids: table[ids - low]
     vertex_ids = np.unique(np.concatenate([corners.reshape(-1), fetched_ids]))
     return vertex_ids, lambda ids: np.searchsorted(vertex_ids, ids)
-
-
-def _segments_clipped(codes, fetched_slots, fetched_counts, instances, per_instance):
-    """(instances, segments): did the segment fetch a vertex outside a clip plane?"""
-    outside = (codes != 0).reshape(instances, per_instance)[:, fetched_slots]
-    starts = np.concatenate([[0], np.cumsum(fetched_counts)[:-1]])
-    return np.logical_or.reduceat(outside, starts, axis=1)
