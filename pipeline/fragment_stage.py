@@ -36,6 +36,8 @@ def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_a
         span_z = np.empty(width, np.float32)
         span_z24 = np.empty(width, np.uint32)
         span_inverse_w = np.empty(width, np.float32)
+        span_color = np.empty(width, np.uint32)
+        span_alive = np.empty(width, np.bool_)
 {span_arrays}
         for t in range(triangles.shape[0]):
             i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
@@ -106,7 +108,38 @@ def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_a
                         span_inverse_w[i] = inverse_w
                         w = one / inverse_w
 {interpolate}
-                    for i in range(last - first + 1):  # then each fragment: depth test, shader, output
+{shading}
+'''
+
+
+# Straight-line shaders run over the whole span, where LLVM vectorizes them, and the depth test follows;
+# others run fragment by fragment after the depth test, so that rejected fragments cost nothing.
+SHADE_SPAN = '''
+                    if stage_limit == 2:
+                        continue
+                    for i in range(last - first + 1):  # the fragment shader over the span
+                        px = first + i
+                        fx = np.float32(px)
+                        z = span_z[i]
+                        inverse_w = span_inverse_w[i]
+{varying_loads}
+{input_loads}
+                        out_color, alive = fragment_shader({shader_arguments})
+                        span_color[i] = pack_unorm8(out_color)
+                        span_alive[i] = alive
+                    if stage_limit == 3:
+                        continue
+                    for i in range(last - first + 1):  # depth test and output merge
+                        px = first + i
+                        z24 = span_z24[i]
+                        if not span_alive[i] or (depth_test and not passes(depth_function, z24, depth[py, px])):
+                            continue
+                        color[py, px] = merge(color[py, px], span_color[i], color_mask)
+                        if depth_test and depth_write:
+                            depth[py, px] = z24
+'''
+SHADE_FRAGMENTS = '''
+                    for i in range(last - first + 1):  # each fragment: depth test, shader, output merge
                         px = first + i
                         z24 = span_z24[i]
                         if depth_test and not passes(depth_function, z24, depth[py, px]):
@@ -164,16 +197,18 @@ def generate_loop(program):
             inputs.append(f"                        {v.name} = " + (components[0] if v.type == "float" else
                                                                     f"{v.type}({', '.join(components)})"))
     code = _plane_code(program)
+    shading = (SHADE_SPAN if shader.straight_line else SHADE_FRAGMENTS).format(
+        varying_loads="\n".join(code["varying_loads"]) or "                        pass",
+        input_loads="\n".join(inputs) or "                        pass",
+        shader_arguments=call_arguments(shader)).strip("\n")
     return LOOP.format(
+        shading=shading,
         uniform_arguments="".join(f"u_{v.name}, " for v in shader.uniforms),
         uniform_loads="\n".join(uniforms) or "    pass",
         plane_defaults="\n".join(code["defaults"]) or "            pass",
         plane_setup="\n".join(code["setup"]) or "                        pass",
         span_arrays="\n".join(code["span_arrays"]) or "        pass",
         interpolate="\n".join(code["interpolate"]) or "                        pass",
-        varying_loads="\n".join(code["varying_loads"]) or "                        pass",
-        input_loads="\n".join(inputs) or "                        pass",
-        shader_arguments=call_arguments(shader),
     )
 
 

@@ -39,6 +39,10 @@ INTERPOLATION_MODES = {"smooth": 0, "flat": 1, "noperspective": 2}  # clipping.S
 _PYTHON_TYPES = {float: "float", int: "int", bool: "bool"}
 
 
+_CHEAP_CALLS = {"vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "float", "dot", "cross", "mix", "clamp", "min",
+                "max", "abs", "floor", "ceil", "fract", "step", "sign", "mod"}
+
+
 class ShaderCompileError(Exception):
     """A shader that cannot be compiled or linked; the message names the file, line and problem."""
 
@@ -61,6 +65,18 @@ class ShaderInterface:
     inputs: list = field(default_factory=list)          # Variables, in parameter order (incl. built-ins)
     uniforms: list = field(default_factory=list)        # Variables
     outputs: list = field(default_factory=list)         # vertex: the varyings after gl_Position
+
+    @property
+    def straight_line(self):
+        """No branches, loops, discard, helper calls or transcendental built-ins: cheap, uniform arithmetic
+        that LLVM vectorizes when the shader runs over a whole span (see fragment_stage)."""
+        tree = _source_tree(self.function)
+        for node in ast.walk(tree.body[0]):
+            if isinstance(node, (ast.If, ast.IfExp, ast.For, ast.While, ast.BoolOp)):
+                return False
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id not in _CHEAP_CALLS:
+                return False
+        return True
 
     @property
     def location(self):
