@@ -3,12 +3,13 @@ does it (auxiliary/draw/draw_pipe_clip.c, do_clip_tri): only against the planes 
 one plane at a time, the new vertex interpolated from whichever end is nearer the plane, the polygon fanned
 back into triangles (p[i-1], p[i], p[0]) with the provoking vertex's flat varyings on p[0].
 
-Input and output are plain arrays: clip positions (V, 4), varyings (V, K), triangles (T, 3). Output vertices
-are the input ones followed by the clipper's new ones; `computed_in_c[i]` marks the interpolated vertices,
-whose window coordinates Mesa computes with separately rounded C arithmetic (see viewport.py).
+Input and output are plain arrays: clip positions (V, 4), window coordinates (V, 4), varyings (V, K),
+triangles (T, 3). Output vertices are the input ones followed by the clipper's new ones, whose window
+coordinates Mesa computes with separately rounded C arithmetic (see viewport.py).
 """
 import numpy as np
 from .jit import kernel
+from .viewport import window_of_clipped_vertex
 
 SMOOTH, FLAT, NOPERSPECTIVE = 0, 1, 2
 MAX_POLYGON = 3 + 6  # each plane adds at most one vertex to a convex polygon
@@ -149,10 +150,12 @@ def through_pipeline(codes, fetched_slots, fetched_starts, segment_of_triangle, 
 
 
 @kernel
-def clip_triangles(positions, varyings, triangles, codes, through_pipeline, modes):
-    """Clip every triangle (`codes`: the vertices' outcodes). Returns (positions, varyings, computed_in_c,
-    triangles, through_pipeline) of the clipped draw; through_pipeline marks the triangles that Mesa sends
-    through its draw pipeline (see primitive_assembly.segments), which the clipper's own output always is."""
+def clip_triangles(positions, window, varyings, triangles, codes, through_pipeline, modes, scale, translate):
+    """Clip every triangle (`codes`: the vertices' outcodes; `window`: their window coordinates). Returns
+    (positions, window, varyings, triangles, through_pipeline) of the clipped draw, the clipper's new
+    vertices given window coordinates as Mesa's C code computes them; through_pipeline marks the triangles
+    that Mesa sends through its draw pipeline (see primitive_assembly.segments), which the clipper's own
+    output always is."""
     n_vertices, n_varyings = varyings.shape
     n_clipped = 0
     n_rejected = 0
@@ -164,14 +167,15 @@ def clip_triangles(positions, varyings, triangles, codes, through_pipeline, mode
             else:
                 n_rejected += 1
     if n_clipped == 0 and n_rejected == 0:  # nothing to do: no copies
-        return positions, varyings, np.zeros(n_vertices, np.bool_), triangles, through_pipeline
+        return positions, window, varyings, triangles, through_pipeline
 
     width = 4 + n_varyings
     capacity = n_vertices + n_clipped * (MAX_POLYGON + 1)
     out_positions = np.empty((capacity, 4), np.float32)
     out_varyings = np.empty((capacity, n_varyings), np.float32)
-    computed_in_c = np.zeros(capacity, np.bool_)
+    out_window = np.empty((capacity, 4), np.float32)
     out_positions[:n_vertices] = positions
+    out_window[:n_vertices] = window
     out_varyings[:n_vertices] = varyings
     out_triangles = np.empty((triangles.shape[0] + n_clipped * (MAX_POLYGON - 3), 3), np.int32)
     out_through_pipeline = np.empty(out_triangles.shape[0], np.bool_)
@@ -220,7 +224,11 @@ def clip_triangles(positions, varyings, triangles, codes, through_pipeline, mode
                 out_positions[n_out_vertices, col] = poly[i, col]
             for col in range(n_varyings):
                 out_varyings[n_out_vertices, col] = poly[i, 4 + col]
-            computed_in_c[n_out_vertices] = origin[i] < 0
+            if origin[i] < 0:
+                window_of_clipped_vertex(out_window, n_out_vertices, poly[i, 0], poly[i, 1], poly[i, 2], poly[i, 3],
+                                         scale, translate)
+            else:  # provoking-vertex copy: keeps the window position the vertex stage gave it
+                out_window[n_out_vertices] = window[origin[i]]
             indices[i] = n_out_vertices
             n_out_vertices += 1
         for i in range(2, n):
@@ -229,5 +237,5 @@ def clip_triangles(positions, varyings, triangles, codes, through_pipeline, mode
             out_triangles[n_out, 2] = indices[0]
             out_through_pipeline[n_out] = True
             n_out += 1
-    return (out_positions[:n_out_vertices], out_varyings[:n_out_vertices], computed_in_c[:n_out_vertices],
+    return (out_positions[:n_out_vertices], out_window[:n_out_vertices], out_varyings[:n_out_vertices],
             out_triangles[:n_out], out_through_pipeline[:n_out])

@@ -64,7 +64,7 @@ def fetch_attributes(program, bindings, largest_vertex, instances):
     return attributes
 
 
-STAGES = ("vertex", "clip", "viewport", "setup", "raster", "fragment", "output")
+STAGES = ("vertex", "clip", "setup", "raster", "fragment", "output")
 stage_times = None  # set to a dict to accumulate seconds per stage (benchmarks --stages); slows draws
 
 
@@ -177,27 +177,24 @@ def _draw_batch(compiled, attributes, uniforms, batch, color, depth, view, state
     """One batch through every stage."""
     program = compiled.program
     clock = _StageClock() if stage_times is not None else None
-    positions, varyings = vertex_stage.run(compiled, attributes, uniforms, batch.vertex_ids, batch.first_instance,
-                                           batch.instances)
+    scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
+    positions, varyings, window, codes, outside = vertex_stage.run(
+        compiled, attributes, uniforms, batch.vertex_ids, batch.first_instance, batch.instances, scale, translate)
     if clock:
         clock.tick("vertex")
-    codes = clipping.outcodes(positions)
-    if codes.any():  # some vertex is outside a clip plane: Mesa's pipeline and the clipper
+    if outside:  # some vertex is outside a clip plane: Mesa's pipeline and the clipper
         through_pipeline = clipping.through_pipeline(codes, batch.fetched_slots, batch.fetched_starts,
                                                      batch.segment_of_triangle, batch.instances, len(batch.vertex_ids))
-        positions, varyings, computed_in_c, triangles, through_pipeline = clipping.clip_triangles(
-            positions, varyings, batch.triangles, codes, through_pipeline, program.interpolation_modes)
+        _, window, varyings, triangles, through_pipeline = clipping.clip_triangles(
+            positions, window, varyings, batch.triangles, codes, through_pipeline, program.interpolation_modes,
+            scale, translate)
     else:
         triangles = batch.triangles
-        computed_in_c = np.zeros(len(positions), np.bool_)
         through_pipeline = np.zeros(len(triangles), np.bool_)
     if clock:
         clock.tick("clip")
-    scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
-    window = viewport.to_window(positions, computed_in_c, scale, translate)
     arguments = (compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state)
     if clock:  # the fused loop, run stopping after each of its stages in turn, then whole
-        clock.tick("viewport")
         cumulative = []
         for limit in (1, 2, 3, 4):
             start = time.perf_counter()

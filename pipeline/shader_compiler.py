@@ -346,6 +346,8 @@ def _module_source(program, key):
         "from pipeline.rasterizer import snap, signed_area, edge_setup, pixel_bounds, covered_span, "
         "covered_span_narrow, owns_rows, BAND_BITS, NARROW",
         "from pipeline.culling import is_front_facing, is_culled, draw_stage_culls",
+        "from pipeline.clipping import outcode",
+        "from pipeline.viewport import window_of_shaded_vertex",
         "from pipeline.interpolation import setup_deltas, plane, evaluate",
         "from pipeline.depth_test import to_z24, passes",
         "from pipeline.output_merge import pack_unorm8, merge",
@@ -421,7 +423,8 @@ def _vertex_signature(program):
     for v in shader.inputs:
         if v.name not in VERTEX_BUILTINS:
             arguments += [_array(np.int32 if v.type in ("int", "bool") else np.float32), numba.types.int64]
-    arguments += _uniform_types(shader.uniforms) + [_array(np.float32), _array(np.float32)]
+    arguments += _uniform_types(shader.uniforms) + [_array(np.float32)] * 4
+    arguments += [_array(np.float32, 2), _array(np.int32)]
     return tuple(arguments)
 
 

@@ -1,6 +1,8 @@
 """The vertex stage: one compiled loop per program runs the vertex shader over every (instance, vertex)
 of a draw, reading attributes from float32/int32 arrays and writing clip positions (S, 4) and varyings
-(S, K) as flat float32 arrays. The loop is generated source (see shader_compiler), one per program."""
+(S, K) as flat float32 arrays, with each vertex's outcode (clipping.outcode) and window coordinates
+(viewport.window_of_shaded_vertex), as llvmpipe's draw JIT does. The loop is generated source (see
+shader_compiler), one per program."""
 import numpy as np
 
 
@@ -20,10 +22,11 @@ def generate_loop(program):
     arguments = ["n_slots", "n_per_instance", "first_instance", "vertex_ids"]
     arguments += [f"a_{v.name}, d_{v.name}" for v in attributes]
     arguments += [f"u_{v.name}" for v in shader.uniforms]
-    arguments += ["out_positions", "out_varyings"]
+    arguments += ["scale", "translate", "out_positions", "out_varyings", "out_window", "out_codes"]
     lines = ["@kernel", f"def run_vertex_shader({', '.join(arguments)}):"]
     lines += [f"    {v.name} = {load_expression(v, 'u_' + v.name, 0)}" for v in shader.uniforms]
     lines += [f"    width = {program.varying_width}",
+              "    outside = 0",
               "    for s in range(n_slots):",
               "        gl_InstanceID = np.int32(first_instance + s // n_per_instance)",
               "        gl_VertexID = vertex_ids[s % n_per_instance]"]
@@ -32,23 +35,32 @@ def generate_loop(program):
                   f"        {v.name} = {load_expression(v, 'a_' + v.name, f'row * {v.size}')}"]
     call = f"vertex_shader({call_arguments(shader)})"
     if not program.varyings:
-        lines.append(f"        store_vec4(out_positions, s * 4, {call})")
+        lines.append(f"        p = {call}")
     else:
-        lines += [f"        result = {call}", "        store_vec4(out_positions, s * 4, result[0])"]
+        lines += [f"        result = {call}", "        p = result[0]"]
         for i, (v, offset) in enumerate(zip(program.varyings, program.varying_offsets.values())):
             lines.append(f"        store_{v.type}(out_varyings, s * width + {offset}, result[{i + 1}])")
+    lines += ["        store_vec4(out_positions, s * 4, p)",
+              "        code = outcode(p.x, p.y, p.z, p.w)",
+              "        out_codes[s] = code",
+              "        outside |= code",
+              "        window_of_shaded_vertex(out_window, s, p.x, p.y, p.z, p.w, scale, translate)",
+              "    return outside != 0"]
     return "\n".join(lines) + "\n"
 
 
-def run(compiled, attributes, uniforms, vertex_ids, first_instance, instances):
+def run(compiled, attributes, uniforms, vertex_ids, first_instance, instances, scale, translate):
     """Shade len(vertex_ids) vertices (int32 ids) for each of `instances` instances from `first_instance`.
     `attributes[name]` is (array, divisor) with the array already in the shader's component count and
-    flattened; returns (positions (S, 4), varyings (S, K))."""
+    flattened; returns (positions (S, 4), varyings (S, K), window (S, 4), outcodes (S,), whether any vertex
+    is outside a clip plane)."""
     program = compiled.program
     n_per_instance = len(vertex_ids)
     n_slots = n_per_instance * instances
     positions = np.empty(n_slots * 4, np.float32)
     varyings = np.empty(n_slots * program.varying_width, np.float32)
+    window = np.empty((n_slots, 4), np.float32)
+    codes = np.empty(n_slots, np.int32)
     arguments = [n_slots, max(n_per_instance, 1), first_instance, vertex_ids]
     for variable in program.vertex.inputs:
         if variable.name in ("gl_VertexID", "gl_InstanceID"):
@@ -56,5 +68,5 @@ def run(compiled, attributes, uniforms, vertex_ids, first_instance, instances):
         array, divisor = attributes[variable.name]
         arguments += [array, divisor]
     arguments += [uniforms[v.name] for v in program.vertex.uniforms]
-    compiled.run_vertex_shader(*arguments, positions, varyings)
-    return positions.reshape(n_slots, 4), varyings.reshape(n_slots, program.varying_width)
+    outside = compiled.run_vertex_shader(*arguments, scale, translate, positions, varyings, window, codes)
+    return positions.reshape(n_slots, 4), varyings.reshape(n_slots, program.varying_width), window, codes, outside

@@ -3,7 +3,8 @@
 llvmpipe computes these in two places with different rounding, and we mirror both (see
 shared/reference/llvmpipe-22.3.md): vertices straight from the vertex shader get the JIT's
 `fma(x * (1/w), scale, translate)`, vertices made by the clipper get C's `x * oow * scale + translate`,
-every step rounded to float32 (draw_pipe_clip.c interp).
+every step rounded to float32 (draw_pipe_clip.c interp). The vertex stage and the clipper call the
+per-vertex functions as they make the vertices.
 """
 from functools import lru_cache
 
@@ -38,17 +39,33 @@ def viewport_transform_constants(viewport, depth_range=(0.0, 1.0)):
 
 
 @kernel
-def to_window(positions, computed_in_c, scale, translate):
-    """(V, 4) window coordinates: x, y, z and 1/w_clip."""
-    n = positions.shape[0]
-    window = np.empty((n, 4), np.float32)
-    one = np.float32(1.0)
-    for v in range(n):
-        oow = one / positions[v, 3]
-        for c in range(3):
-            if computed_in_c[v]:
-                window[v, c] = positions[v, c] * oow * scale[c] + translate[c]
-            else:
-                window[v, c] = fma(positions[v, c] * oow, scale[c], translate[c])
-        window[v, 3] = oow
+def window_of_shaded_vertex(window, v, x, y, z, w, scale, translate):
+    """window[v] for a vertex from the vertex shader: the draw JIT's fma(x * (1/w), scale, translate)."""
+    oow = np.float32(1.0) / w
+    window[v, 0] = fma(x * oow, scale[0], translate[0])
+    window[v, 1] = fma(y * oow, scale[1], translate[1])
+    window[v, 2] = fma(z * oow, scale[2], translate[2])
+    window[v, 3] = oow
+
+
+@kernel
+def window_of_clipped_vertex(window, v, x, y, z, w, scale, translate):
+    """window[v] for a vertex the clipper made: C's x * oow * scale + translate, each step rounded."""
+    oow = np.float32(1.0) / w
+    window[v, 0] = x * oow * scale[0] + translate[0]
+    window[v, 1] = y * oow * scale[1] + translate[1]
+    window[v, 2] = z * oow * scale[2] + translate[2]
+    window[v, 3] = oow
+
+
+@kernel
+def to_window(positions, made_by_clipper, scale, translate):
+    """(V, 4) window coordinates (x, y, z, 1/w_clip) of clip positions, each computed as its maker does."""
+    window = np.empty((positions.shape[0], 4), np.float32)
+    for v in range(positions.shape[0]):
+        x, y, z, w = positions[v, 0], positions[v, 1], positions[v, 2], positions[v, 3]
+        if made_by_clipper[v]:
+            window_of_clipped_vertex(window, v, x, y, z, w, scale, translate)
+        else:
+            window_of_shaded_vertex(window, v, x, y, z, w, scale, translate)
     return window

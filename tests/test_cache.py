@@ -9,7 +9,7 @@ REPO = Path(__file__).resolve().parent.parent
 
 PROBE = """
 import json, numpy as np, pipeline
-from pipeline import clipping, viewport
+from pipeline import clipping
 import shaders.color as color
 ctx = pipeline.create_context()
 prog = ctx.program(vertex_shader=color.vertex, fragment_shader=color.fragment)
@@ -20,7 +20,7 @@ fbo.use()
 prog["mvp"].write(np.identity(4, dtype="f4"))
 vao.render()
 loops = {"vertex": prog._compiled.run_vertex_shader, "fragment": prog._compiled.run_fragment_stage,
-         "clip": clipping.clip_triangles, "viewport": viewport.to_window}
+         "clip": clipping.clip_triangles, "pipeline flags": clipping.through_pipeline}
 print(json.dumps({name: [len(d.stats.cache_hits), len(d.stats.cache_misses)] for name, d in loops.items()}))
 """
 
