@@ -25,9 +25,7 @@ def is_culled(front_facing, cull_mode):
 @kernel
 def draw_stage_culls(x0, y0, x1, y1, x2, y2, cull_mode, front_is_ccw):
     """The draw module's cull stage (draw_pipe_cull.c), which triangles of a segment that needed clipping
-    pass before setup: a float32 determinant of the window positions, zero culled in every mode. Its sign
-    can disagree with the snapped area on nearly degenerate triangles."""
+    pass before setup: the sign of a float32 determinant of the window positions, zero counting as back
+    facing. It can disagree with the snapped area on nearly degenerate triangles."""
     det = (x0 - x2) * (y1 - y2) - (y0 - y2) * (x1 - x2)
-    if det == 0:
-        return True
-    return is_culled((det > 0) == front_is_ccw, cull_mode)
+    return is_culled(det != 0 and (det > 0) == front_is_ccw, cull_mode)

@@ -197,3 +197,13 @@ def test_viewport_transform_both_roundings():
     assert window[0, 0] == fused                                  # the JIT's fma
     assert window[1, 0] == f32(f32(x_ndc * scale[0]) + translate[0])  # the C path
     assert window[0, 3] == oow
+
+
+def test_draw_stage_cull_counts_zero_determinant_as_back_facing():
+    # draw_pipe_cull.c: a zero float determinant is culled only when back faces are
+    collinear = (0.0, 0.0, 1.0, 1.0, 2.0, 2.0)
+    assert culling.draw_stage_culls(*collinear, culling.CULL_BACK, True)
+    assert not culling.draw_stage_culls(*collinear, culling.CULL_FRONT, True)
+    ccw = (0.0, 0.0, 1.0, 0.0, 0.0, 1.0)
+    assert culling.draw_stage_culls(*ccw, culling.CULL_FRONT, True)
+    assert not culling.draw_stage_culls(*ccw, culling.CULL_BACK, True)
