@@ -2,7 +2,7 @@
 vertex fetch and shading, primitive assembly, clipping, perspective divide and viewport, then
 rasterization with the fragment stage, depth test and output merge. Each stage is its own module."""
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -96,6 +96,7 @@ class Batch:
     fetched_starts: np.ndarray    # where each segment's run of fetched_slots starts (and a last end)
     first_instance: int
     instances: int
+    vertex_calls: dict = field(default_factory=dict)  # vertex_stage.run's arguments and outputs, per program
 
 
 class DrawPlan:
@@ -178,8 +179,8 @@ def _draw_batch(compiled, attributes, uniforms, batch, color, depth, view, state
     program = compiled.program
     clock = _StageClock() if stage_times is not None else None
     scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
-    positions, varyings, window, codes, outside = vertex_stage.run(
-        compiled, attributes, uniforms, batch.vertex_ids, batch.first_instance, batch.instances, scale, translate)
+    positions, varyings, window, codes, outside = vertex_stage.run(compiled, attributes, uniforms, batch, scale,
+                                                                   translate)
     if clock:
         clock.tick("vertex")
     if outside:  # some vertex is outside a clip plane: Mesa's pipeline and the clipper

@@ -49,24 +49,25 @@ def generate_loop(program):
     return "\n".join(lines) + "\n"
 
 
-def run(compiled, attributes, uniforms, vertex_ids, first_instance, instances, scale, translate):
-    """Shade len(vertex_ids) vertices (int32 ids) for each of `instances` instances from `first_instance`.
-    `attributes[name]` is (array, divisor) with the array already in the shader's component count and
-    flattened; returns (positions (S, 4), varyings (S, K), window (S, 4), outcodes (S,), whether any vertex
-    is outside a clip plane)."""
-    program = compiled.program
-    n_per_instance = len(vertex_ids)
-    n_slots = n_per_instance * instances
-    positions = np.empty(n_slots * 4, np.float32)
-    varyings = np.empty(n_slots * program.varying_width, np.float32)
-    window = np.empty((n_slots, 4), np.float32)
-    codes = np.empty(n_slots, np.int32)
-    arguments = [n_slots, max(n_per_instance, 1), first_instance, vertex_ids]
-    for variable in program.vertex.inputs:
-        if variable.name in ("gl_VertexID", "gl_InstanceID"):
-            continue
-        array, divisor = attributes[variable.name]
-        arguments += [array, divisor]
-    arguments += [uniforms[v.name] for v in program.vertex.uniforms]
-    outside = compiled.run_vertex_shader(*arguments, scale, translate, positions, varyings, window, codes)
-    return positions.reshape(n_slots, 4), varyings.reshape(n_slots, program.varying_width), window, codes, outside
+def run(compiled, attributes, uniforms, batch, scale, translate):
+    """Shade the batch's vertices (draw.Batch: int32 ids, for its instances). `attributes[name]` is
+    (array, divisor) with the array already in the shader's component count and flattened; returns
+    (positions (S, 4), varyings (S, K), window (S, 4), outcodes (S,), whether any vertex is outside a clip
+    plane). The arguments and output arrays are made once per batch and program, and reused."""
+    key = id(compiled)
+    if batch.vertex_calls.get(key, (None,))[0] is not compiled:
+        program = compiled.program
+        n_per_instance = len(batch.vertex_ids)
+        n_slots = n_per_instance * batch.instances
+        outputs = (np.empty((n_slots, 4), np.float32), np.empty((n_slots, program.varying_width), np.float32),
+                   np.empty((n_slots, 4), np.float32), np.empty(n_slots, np.int32))
+        arguments = [n_slots, max(n_per_instance, 1), batch.first_instance, batch.vertex_ids]
+        for variable in program.vertex.inputs:
+            if variable.name not in ("gl_VertexID", "gl_InstanceID"):
+                arguments += attributes[variable.name]
+        arguments += [uniforms[v.name] for v in program.vertex.uniforms]
+        batch.vertex_calls[key] = (compiled, arguments, outputs)
+    _, arguments, (positions, varyings, window, codes) = batch.vertex_calls[key]
+    outside = compiled.run_vertex_shader(*arguments, scale, translate, positions.reshape(-1), varyings.reshape(-1),
+                                         window, codes)
+    return positions, varyings, window, codes, outside
