@@ -3,6 +3,7 @@
 #
 #   1. Debian packages (only those missing; `apt-get update` only if needed):
 #        libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri   -> headless EGL + llvmpipe
+#        libgomp1                                      -> OpenMP for Numba's parallel loops
 #        python3 python3-venv                          -> only to create .venv
 #   2. .venv (python3 -m venv) if missing; `pip install -r requirements.txt`
 #      whenever requirements.txt is newer than .venv/.requirements.stamp.
@@ -23,7 +24,8 @@ PYTEST_ARGS ?=
 #   libegl-mesa0    Mesa's EGL vendor library (does NOT pull in the drivers)
 #   libgl1          libGL.so.1 (glvnd), which glcontext loads GL entry points from
 #   libgl1-mesa-dri swrast_dri.so, i.e. llvmpipe
-APT_PACKAGES := libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri
+#   libgomp1        OpenMP, Numba's threading layer for the parallel raster loop
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgomp1
 
 # Compiled Numba kernels go here (`make clean` removes it).
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.cache/numba
