@@ -25,6 +25,7 @@ import sys
 import textwrap
 import types
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numba
@@ -253,7 +254,7 @@ class Program:
     varyings: list                # the vertex outputs, in order; each component one column of the arrays
     uniforms: dict                # name -> Variable (vertex and fragment together)
 
-    @property
+    @cached_property
     def varying_offsets(self):
         offsets, offset = {}, 0
         for variable in self.varyings:
@@ -261,11 +262,11 @@ class Program:
             offset += variable.size
         return offsets
 
-    @property
+    @cached_property
     def varying_width(self):
         return sum(v.size for v in self.varyings)
 
-    @property
+    @cached_property
     def interpolation_modes(self):
         return np.array([INTERPOLATION_MODES[v.interpolation] for v in self.varyings for _ in range(v.size)],
                         np.int8)
