@@ -1,12 +1,14 @@
 """Rasterization and the fragment stage, in one compiled loop per program (llvmpipe's split: setup per
-triangle, coverage per pixel, then the fragment shader and the per-fragment operations):
+triangle, coverage per pixel, then the fragment shader and the per-fragment operations). Each thread owns
+every n-th band of 16 rows and walks all triangles in order, so the result is the serial one:
 
-  for each triangle: non-finite and draw-pipeline culls, snap, signed area (drop zero area), face culling,
-                     re-order to positive area, edge functions, bounding box
-    for each row of the box: the covered span, solved exactly from the integer edge functions
+  for each triangle touching the thread's rows: non-finite and draw-pipeline culls, snap, signed area
+                     (drop zero area), face culling, re-order to positive area, edge functions, bounding box
+    for each of its rows: the covered span, solved exactly from the integer edge functions
       (on the first covered row: plane equations for z, 1/w and every varying)
-      for each pixel of the span: depth test (before the shader: equivalent, since shaders cannot
-        write depth), interpolation, fragment shader, discard, colour write (UNORM8), depth write.
+      over the span: z, Z24, 1/w and the varyings; then per fragment the depth test (before the shader:
+        equivalent, since shaders cannot write depth), the fragment shader, discard, colour write
+        (UNORM8) and depth write.
 
 The generic parts are the functions of rasterizer.py, culling.py, interpolation.py, depth_test.py and
 output_merge.py; this module writes the loop that calls them around the program's fragment shader, with
@@ -41,11 +43,11 @@ def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_a
 {span_arrays}
         for t in range(triangles.shape[0]):
             i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            finite = True
+            nonfinite = zero  # x - x is 0 for a finite x, NaN for an infinite or NaN one
             for i in (i0, i1, i2):
                 for c in range(4):
-                    finite = finite and np.isfinite(window[i, c])
-            if not finite:
+                    nonfinite += window[i, c] - window[i, c]
+            if nonfinite != zero:
                 continue
             sy0, sy1, sy2 = snap(window[i0, 1]), snap(window[i1, 1]), snap(window[i2, 1])
             py_first, py_last = pixel_bounds(sy0, sy1, sy2, height)
