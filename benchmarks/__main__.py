@@ -129,7 +129,7 @@ def print_table(result, stages):
     print(f"geometric mean of the ratios: {result['geometric_mean_ratio']:.2f}")
     if stages:
         from pipeline.draw import STAGES
-        print(f"\nemulator per stage, ms (one frame, the fused raster loop stopped after each stage):")
+        print("\nemulator per stage, ms (one frame, the fused raster loop stopped after each stage):")
         print(f"{'scene':50s} " + " ".join(f"{s:>9s}" for s in STAGES))
         for r in result["rows"]:
             print(f"{r['scene']:50s} " + " ".join(f"{r['stages_ms'][s]:9.1f}" for s in STAGES))

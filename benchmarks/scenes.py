@@ -3,6 +3,7 @@ returns its RGBA bytes; it runs unchanged on the emulator and on a moderngl cont
 import numpy as np
 
 from pipeline.scene import library_program
+from pipeline.transforms import column_major, perspective, scale, translate
 
 DEPTH_TEST, CULL_FACE = 2, 4  # the same values in moderngl and pipeline
 
@@ -19,27 +20,11 @@ def uv_sphere(n_lat, n_lon):
     return np.concatenate([positions, positions, positions * 0.5 + 0.5], 1).astype("f4"), indices.astype("i4")
 
 
-def perspective(fovy, aspect, near, far):
-    f = 1 / np.tan(fovy / 2)
-    return np.array([[f / aspect, 0, 0, 0], [0, f, 0, 0],
-                     [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)], [0, 0, -1, 0]])
 
 
-def translate(x, y, z):
-    m = np.identity(4)
-    m[:3, 3] = (x, y, z)
-    return m
 
 
-def scale(s):
-    return np.diag([s, s, s, 1.0])
-
-
-def column_major(m):
-    return np.asarray(m, "f4").T.tobytes()
-
-
-def _sphere_grid(ctx, size, n_lat, grid, shader="color", depth_layers=1):
+def _sphere_grid(ctx, size, n_lat, grid, shader="color"):
     """grid x grid spheres of 2 * n_lat * 2 * n_lat triangles, in perspective, filling the framebuffer."""
     vertices, indices = uv_sphere(n_lat, 2 * n_lat)
     prog = library_program(ctx, shader)
@@ -47,7 +32,7 @@ def _sphere_grid(ctx, size, n_lat, grid, shader="color", depth_layers=1):
                [(ctx.buffer(vertices.tobytes()), "3f 3f 3f", "in_pos", "in_normal", "in_color")])
     vao = ctx.vertex_array(prog, content, index_buffer=ctx.buffer(indices.tobytes()))
     fbo = ctx.simple_framebuffer(size)
-    projection = perspective(np.radians(40), size[0] / size[1], 1.0, 20.0)
+    projection = perspective(40, size[0] / size[1], 1.0, 20.0)
     half_height = np.tan(np.radians(20)) * 6.0
     cell = 2 * half_height / grid
     models = [translate((i - (grid - 1) / 2) * cell * size[0] / size[1] * 0.95, (j - (grid - 1) / 2) * cell, -6.0)

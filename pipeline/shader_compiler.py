@@ -307,7 +307,7 @@ _registry = {}   # module key -> (vertex dispatcher, fragment dispatcher), read 
 
 # Modules the generated loops never call: editing them need not recompile every program.
 _NOT_IN_LOOPS = {"__init__.py", "__main__.py", "context.py", "draw.py", "formats.py", "compare.py", "scene.py",
-                 "fuzz.py", "reference.py"}
+                 "fuzz.py", "reference.py", "transforms.py"}
 
 
 def _pipeline_fingerprint():

@@ -5,29 +5,12 @@ import pytest
 
 import pipeline
 from pipeline import reference
-from pipeline.scene import program_pair
-
-VERTEX_GLSL = """#version 330
-in vec4 in_pos; in vec3 in_color; out vec3 v_color;
-void main() { gl_Position = in_pos; v_color = in_color; }"""
-FRAGMENT_GLSL = """#version 330
-in vec3 v_color; out vec4 f_color;
-void main() { f_color = vec4(v_color, 1.0); }"""
-
-from pipeline.glsl import vec3, vec4  # noqa: E402  (the Python twin below uses the dialect)
-
-
-def passthrough_vertex(in_pos: vec4, in_color: vec3) -> {"v_color": vec3}:
-    return in_pos, in_color
-
-
-def passthrough_fragment(v_color: vec3) -> vec4:
-    return vec4(v_color, 1.0)
+from pipeline.scene import library_program
 
 
 def draw(ctx, positions, size=(32, 24)):
     colors = np.tile(np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1]], "f4"), (len(positions) // 3, 1))
-    prog = program_pair(ctx, python=(passthrough_vertex, passthrough_fragment), glsl=(VERTEX_GLSL, FRAGMENT_GLSL))
+    prog = library_program(ctx, "clip_space")
     vbo = ctx.buffer(np.concatenate([np.asarray(positions, "f4"), colors], 1).tobytes())
     vao = ctx.vertex_array(prog, [(vbo, "4f 3f", "in_pos", "in_color")])
     fbo = ctx.simple_framebuffer(size)

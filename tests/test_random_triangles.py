@@ -11,38 +11,11 @@ import numpy as np
 import pytest
 
 from pipeline.compare import compare_images
-from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
-from pipeline.scene import program_pair, render_both
+from pipeline.scene import library_program, render_both
 
 SIZE = (96, 80)
 TRIANGLES = 400
 SEEDS = [1, 2, 3, 4, 5, 6]
-
-
-def clip_vertex(in_pos: vec4, in_color: vec3) -> {"v_color": vec3}:
-    gl_Position = in_pos
-    v_color = in_color
-    return gl_Position, v_color
-
-
-def clip_fragment(v_color: vec3) -> vec4:
-    return vec4(v_color, 1.0)
-
-
-CLIP_VERT = """
-#version 330
-in vec4 in_pos;
-in vec3 in_color;
-out vec3 v_color;
-void main() { gl_Position = in_pos; v_color = in_color; }
-"""
-
-CLIP_FRAG = """
-#version 330
-in vec3 v_color;
-out vec4 f_color;
-void main() { f_color = vec4(v_color, 1.0); }
-"""
 
 
 def random_triangles(seed):
@@ -79,7 +52,7 @@ class Scene:
         fbo.use()
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         ctx.enable(moderngl.DEPTH_TEST)
-        prog = program_pair(ctx, python=(clip_vertex, clip_fragment), glsl=(CLIP_VERT, CLIP_FRAG))
+        prog = library_program(ctx, "clip_space")
         vbo = ctx.buffer(self.rows.tobytes())
         ctx.vertex_array(prog, [(vbo, "4f 3f", "in_pos", "in_color")]).render(moderngl.TRIANGLES)
         return fbo

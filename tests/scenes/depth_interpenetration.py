@@ -19,15 +19,10 @@ import moderngl
 import numpy as np
 
 from pipeline.scene import library_program
+from pipeline.transforms import perspective
 
 SIZE = (112, 84)
 BACKGROUND = (0, 0, 0, 0)
-
-
-def perspective(fovy_deg, aspect, near, far):
-    f = 1.0 / np.tan(np.radians(fovy_deg) / 2.0)
-    return np.array([[f / aspect, 0, 0, 0], [0, f, 0, 0],
-                     [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)], [0, 0, -1, 0]])
 
 
 def quad(centre, u, v, colours):

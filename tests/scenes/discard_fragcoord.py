@@ -19,6 +19,7 @@ import numpy as np
 from pipeline.dialect import discard
 from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
 from pipeline.scene import library_program, program_pair
+from pipeline.transforms import perspective
 
 SIZE = (112, 84)
 BACKGROUND = (0, 0, 0, 0)
@@ -64,12 +65,6 @@ void main() {
         f_color = vec4(fract(gl_FragCoord.z * 16.0), gl_FragCoord.w * 2.5, 1.0 - gl_FragCoord.x / 112.0, 1.0);
 }
 """
-
-
-def perspective(fovy_deg, aspect, near, far):
-    f = 1.0 / np.tan(np.radians(fovy_deg) / 2.0)
-    return np.array([[f / aspect, 0, 0, 0], [0, f, 0, 0],
-                     [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)], [0, 0, -1, 0]])
 
 
 def render(ctx):

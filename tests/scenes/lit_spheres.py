@@ -16,29 +16,11 @@ import moderngl
 import numpy as np
 
 from pipeline.scene import library_program
+from pipeline.transforms import look_at, perspective
 
 SIZE = (128, 96)
 BACKGROUND = (0, 0, 0, 0)
 EYE = np.array([0.0, 1.2, 7.5])
-
-
-def perspective(fovy_deg, aspect, near, far):
-    f = 1.0 / np.tan(np.radians(fovy_deg) / 2.0)
-    return np.array([[f / aspect, 0, 0, 0], [0, f, 0, 0],
-                     [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)], [0, 0, -1, 0]])
-
-
-def look_at(eye, target, up=(0.0, 1.0, 0.0)):
-    eye, target, up = (np.asarray(v, float) for v in (eye, target, up))
-    f = target - eye
-    f /= np.linalg.norm(f)
-    s = np.cross(f, up)
-    s /= np.linalg.norm(s)
-    u = np.cross(s, f)
-    m = np.identity(4)
-    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
-    m[:3, 3] = -m[:3, :3] @ eye
-    return m
 
 
 def sphere(rings=16, segments=24):

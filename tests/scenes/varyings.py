@@ -23,6 +23,7 @@ import numpy as np
 from pipeline.dialect import flat, noperspective
 from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
 from pipeline.scene import program_pair
+from pipeline.transforms import perspective
 
 SIZE = (144, 64)
 BACKGROUND = (0, 0, 0, 0)
@@ -79,12 +80,6 @@ void main() {
     else f_color = stripes(v_noper);
 }
 """
-
-
-def perspective(fovy_deg, aspect, near, far):
-    f = 1.0 / np.tan(np.radians(fovy_deg) / 2.0)
-    return np.array([[f / aspect, 0, 0, 0], [0, f, 0, 0],
-                     [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)], [0, 0, -1, 0]])
 
 
 def render(ctx):
