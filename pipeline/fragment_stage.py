@@ -26,15 +26,21 @@ from .vertex_stage import call_arguments, load_expression
 
 LOOP = '''
 @parallel_kernel
-def run_fragment_stage(triangles, through_pipeline, window, varyings, {uniform_arguments}color, depth,
-                       color_mask, cull_mode, front_is_ccw, depth_test, depth_function, depth_write, stage_limit,
-                       n_threads):
+def run_fragment_stage({arguments}, n_threads):
+    for part in prange(n_threads):  # each thread owns every n_threads-th band of rows, and sees every triangle
+        run_fragment_part(part, n_threads, {arguments})
+
+
+@kernel
+def run_fragment_part(part_index, n_threads, {arguments}):
+    """One thread's share of run_fragment_stage (a function of its own: Numba's parallel compilation
+    then has only the small loop above to transform)."""
 {uniform_loads}
     height, width = color.shape[0], color.shape[1]
     half = np.float32(0.5)
     one = np.float32(1.0)
     zero = np.float32(0.0)
-    for part in prange(n_threads):  # each thread owns every n_threads-th band of rows, and sees every triangle
+    for part in range(part_index, part_index + 1):
         span_z = np.empty(width, np.float32)
         span_z24 = np.empty(width, np.uint32)
         span_inverse_w = np.empty(width, np.float32)
@@ -203,9 +209,12 @@ def generate_loop(program):
         varying_loads="\n".join(code["varying_loads"]) or "                        pass",
         input_loads="\n".join(inputs) or "                        pass",
         shader_arguments=call_arguments(shader)).strip("\n")
+    arguments = ("triangles, through_pipeline, window, varyings, " + "".join(f"u_{v.name}, " for v in shader.uniforms)
+                 + "color, depth, color_mask, cull_mode, front_is_ccw, depth_test, depth_function, depth_write, "
+                 "stage_limit")
     return LOOP.format(
         shading=shading,
-        uniform_arguments="".join(f"u_{v.name}, " for v in shader.uniforms),
+        arguments=arguments,
         uniform_loads="\n".join(uniforms) or "    pass",
         plane_defaults="\n".join(code["defaults"]) or "            pass",
         plane_setup="\n".join(code["setup"]) or "                        pass",
