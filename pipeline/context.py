@@ -296,6 +296,7 @@ class Renderbuffer:
             self.array = np.zeros((self.height, self.width), np.uint32)
         else:
             self.array = np.zeros((self.height, self.width, 4), np.uint8)
+            self.packed = self.array.view(np.uint32).reshape(self.height, self.width)  # RGBA8 as uint32
 
     def release(self):
         pass
@@ -356,7 +357,7 @@ class Framebuffer:
         packed = np.array([_float_to_unorm8(v) for v in (red, green, blue, alpha)], np.uint8).view(np.uint32)[0]
         mask = output_merge.write_mask(tuple(bool(c) for c in self.color_mask))
         for attachment in self.color_attachments:
-            pixels = attachment.array.view(np.uint32)[rows, cols, 0]  # packed RGBA8
+            pixels = attachment.packed[rows, cols]
             if mask == 0xFFFFFFFF:
                 pixels.fill(packed)
             else:
@@ -518,7 +519,7 @@ class Context:
         program = vao.program
         try:
             draw_triangles(program._compiled, vao._plan(mode, vertices, first, instances), program._uniform_storage,
-                           fbo.color_attachments[0].array, depth, tuple(fbo.viewport), state)
+                           fbo.color_attachments[0].packed, depth, tuple(fbo.viewport), state)
         except DrawError as error:
             raise Error(f"render: {error}") from None
 

@@ -178,7 +178,7 @@ def _draw_batch(compiled, attributes, uniforms, batch, color, depth, view, state
     """One batch through every stage."""
     program = compiled.program
     clock = _StageClock() if stage_times is not None else None
-    scale, translate = viewport.viewport_transform_constants(viewport.clamp_viewport(view))
+    scale, translate = viewport.viewport_transform_constants(view)
     positions, varyings, window, codes, outside = vertex_stage.run(compiled, attributes, uniforms, batch, scale,
                                                                    translate)
     if clock:

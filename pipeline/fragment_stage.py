@@ -17,8 +17,6 @@ Each covered row span is interpolated first, as float32 arrays in a loop LLVM ve
 fragment by fragment. `stage_limit` stops early, to time the stages: 1 after setup, 2 after coverage,
 interpolation and the depth test, 3 after the fragment shader (no writes), 4 runs everything.
 """
-import numpy as np
-
 from .clipping import FLAT, NOPERSPECTIVE, SMOOTH
 from .jit import threads
 from .output_merge import write_mask
@@ -224,10 +222,9 @@ def generate_loop(program):
 
 
 def run(compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state, stage_limit=4):
-    program = compiled.program
+    """`color` is the packed RGBA8 framebuffer, (H, W) uint32."""
     compiled.run_fragment_stage(
         triangles, through_pipeline, window, varyings,
-        *[uniforms[v.name] for v in program.fragment.uniforms],
-        color.view(np.uint32).reshape(color.shape[:2]), depth, write_mask(state.color_mask), state.cull_mode,
-        state.front_is_ccw, state.depth_test, state.depth_function, state.depth_write, stage_limit,
-        1 if compiled.debug else threads())
+        *[uniforms[name] for name in compiled.fragment_uniforms],
+        color, depth, write_mask(state.color_mask), state.cull_mode, state.front_is_ccw, state.depth_test,
+        state.depth_function, state.depth_write, stage_limit, 1 if compiled.debug else threads())

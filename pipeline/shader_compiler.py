@@ -368,6 +368,10 @@ class CompiledProgram:
     run_fragment_stage: object
     debug: bool
 
+    @cached_property
+    def fragment_uniforms(self):
+        return [v.name for v in self.program.fragment.uniforms]
+
 
 def compile_program(program, debug=False):
     """The program's stage loops: compiled and cached, or (debug) plain Python running the shaders as

@@ -28,9 +28,9 @@ def clamp_viewport(viewport):
 
 @lru_cache(maxsize=64)
 def viewport_transform_constants(viewport, depth_range=(0.0, 1.0)):
-    """(scale, translate) float32 triples for a viewport (x, y, width, height), as st_atom_viewport.c
-    computes them in float: scale = width * 0.5, translate = x + width * 0.5."""
-    x, y, width, height = (np.float32(v) for v in viewport)
+    """(scale, translate) float32 triples for a viewport (x, y, width, height), clamped as glViewport
+    clamps it, as st_atom_viewport.c computes them in float: scale = width * 0.5, translate = x + width * 0.5."""
+    x, y, width, height = (np.float32(v) for v in clamp_viewport(viewport))
     near, far = (np.float32(v) for v in depth_range)
     half = np.float32(0.5)
     scale = np.array([width * half, height * half, (far - near) * half], np.float32)
