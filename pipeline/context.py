@@ -225,6 +225,10 @@ class VertexArray:
                 if name in self._bindings:
                     raise Error(f"vertex_array: attribute {name!r} is bound twice")
                 self._bindings[name] = _Binding(buffer, fmt, field)
+        # every buffer the draw reads, once each: a change to any of them invalidates the kept plan
+        self._buffers = list({id(b.buffer): b.buffer for b in self._bindings.values()}.values())
+        if index_buffer is not None:
+            self._buffers.append(index_buffer)
         missing = [name for name in program._attributes if name not in self._bindings]
         if missing:
             raise Error(f"vertex_array: no buffer provides the attribute(s) {', '.join(map(repr, missing))} "
@@ -239,10 +243,7 @@ class VertexArray:
 
     def _plan(self, mode, vertices, first, instances):
         """The draw's plan (draw.DrawPlan), kept while the buffers and the arguments stay the same."""
-        buffers = {id(b.buffer): b.buffer for b in self._bindings.values()}
-        if self.index_buffer is not None:
-            buffers[id(self.index_buffer)] = self.index_buffer
-        key = (mode, vertices, first, instances, tuple((k, b.version, b.size) for k, b in buffers.items()))
+        key = (mode, vertices, first, instances, tuple((b.version, b.size) for b in self._buffers))
         if self._cached_plan is None or self._cached_plan[0] != key:
             index_data = self.index_buffer.data if self.index_buffer is not None else None
             sequence = vertex_sequence(index_data, self.index_element_size, first, vertices)
