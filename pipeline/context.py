@@ -345,6 +345,7 @@ class Framebuffer:
 
     def use(self):
         self.ctx.fbo = self
+        self.ctx._active_color_mask = tuple(bool(c) for c in self.color_mask)
 
     def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, *, viewport=None, color=None):
         if color is not None:
@@ -356,7 +357,9 @@ class Framebuffer:
             rows = slice(max(y, 0), max(min(y + h, self.height), 0))
             cols = slice(max(x, 0), max(min(x + w, self.width), 0))
         packed = np.array([_float_to_unorm8(v) for v in (red, green, blue, alpha)], np.uint8).view(np.uint32)[0]
-        mask = output_merge.write_mask(tuple(bool(c) for c in self.color_mask))
+        # as moderngl: the framebuffer's colour mask reaches GL at use() and at clear(), then stays
+        self.ctx._active_color_mask = tuple(bool(c) for c in self.color_mask)
+        mask = output_merge.write_mask(self.ctx._active_color_mask)
         for attachment in self.color_attachments:
             pixels = attachment.packed[rows, cols]
             if mask == 0xFFFFFFFF:
@@ -408,6 +411,7 @@ class Context:
     def __init__(self, debug=False):
         self.debug = debug
         self.fbo = None
+        self._active_color_mask = (True, True, True, True)  # see Framebuffer.use and clear
         self._flags = NOTHING
         self.cull_face = "back"
         self.front_face = "ccw"
@@ -515,7 +519,7 @@ class Context:
             depth_test=bool(self._flags & DEPTH_TEST) and has_depth,
             depth_function=depth_test.FUNCTIONS[self._depth_func],
             depth_write=bool(fbo.depth_mask),
-            color_mask=tuple(bool(c) for c in fbo.color_mask))
+            color_mask=self._active_color_mask)
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
         program = vao.program
         try:

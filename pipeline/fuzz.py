@@ -204,6 +204,7 @@ class Renderers:
         from . import reference
         self.emulator = pipeline.create_context()
         self.reference = reference.create_context()
+        reference.reset_state(self.reference)
 
     def draw(self, case):
         emulated = read_buffers(render_case(self.emulator, case), case.size)

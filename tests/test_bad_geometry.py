@@ -41,6 +41,7 @@ def test_non_finite_and_huge_positions_match_llvmpipe(case, also_clipped):
         positions += other
     emulated = draw(pipeline.create_context(), positions)
     ref_ctx = reference.create_context()
+    reference.reset_state(ref_ctx)
     with ref_ctx:
         expected = draw(ref_ctx, positions)
     assert np.array_equal(emulated, expected)

@@ -94,6 +94,7 @@ def draw_big(ctx, size=(4096, 4096)):
 def test_4096_framebuffer_matches_llvmpipe():
     emulated = draw_big(pipeline.create_context())
     ref = reference.create_context()
+    reference.reset_state(ref)
     with ref:
         expected = draw_big(ref)
     assert emulated[0] == expected[0] and emulated[1] == expected[1]
