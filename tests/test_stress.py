@@ -71,8 +71,9 @@ def test_ten_million_triangles_in_bounded_memory():
     assert large["triangles"] >= 10_000_000
     # What a draw allocates beyond its inputs does not grow with the triangle count: batches are bounded,
     # only the decoded vertex attributes (float32, as large as the vertex buffer) scale with the mesh.
+    # Anything kept per triangle would add at least 12 bytes a triangle (another 100 MiB) on top.
     growth = large["extra"] - small["extra"]
-    assert growth < 1.15 * (large["vertex_buffer"] - small["vertex_buffer"]), (small, large)
+    assert growth < (large["vertex_buffer"] - small["vertex_buffer"]) + 32 * 2**20, (small, large)
     print(f"\n10M triangles: {large['seconds']:.1f} s, inputs {large['input'] / 2**20:.0f} MiB, "
           f"peak extra {large['extra'] / 2**20:.0f} MiB (1M: {small['extra'] / 2**20:.0f} MiB)")
 
