@@ -67,7 +67,7 @@ def measure(triangles):
 
 
 def test_ten_million_triangles_in_bounded_memory():
-    small, large = measure(1_000_000), measure(10_000_000)
+    small, large = measure(3_000_000), measure(10_000_000)  # both above draw.KEPT_PLAN_TRIANGLES
     assert large["triangles"] >= 10_000_000
     # What a draw allocates beyond its inputs does not grow with the triangle count: batches are bounded,
     # only the decoded vertex attributes (float32, as large as the vertex buffer) scale with the mesh.
@@ -75,7 +75,7 @@ def test_ten_million_triangles_in_bounded_memory():
     growth = large["extra"] - small["extra"]
     assert growth < (large["vertex_buffer"] - small["vertex_buffer"]) + 32 * 2**20, (small, large)
     print(f"\n10M triangles: {large['seconds']:.1f} s, inputs {large['input'] / 2**20:.0f} MiB, "
-          f"peak extra {large['extra'] / 2**20:.0f} MiB (1M: {small['extra'] / 2**20:.0f} MiB)")
+          f"peak extra {large['extra'] / 2**20:.0f} MiB (3M: {small['extra'] / 2**20:.0f} MiB)")
 
 
 def draw_big(ctx, size=(4096, 4096)):
