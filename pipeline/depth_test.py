@@ -51,3 +51,11 @@ def passes(function, fragment_z, stored_z):
     if function == NOTEQUAL:
         return fragment_z != stored_z
     return function == ALWAYS
+
+
+@kernel
+def depth_passes(function, fragment_z, stored_z):
+    """`passes` without branches, for loops LLVM vectorizes: the functions' codes are GL's bit patterns
+    (less = 1, equal = 2, greater = 4, and their unions)."""
+    return ((((function & 1) != 0) & (fragment_z < stored_z)) | (((function & 2) != 0) & (fragment_z == stored_z))
+            | (((function & 4) != 0) & (fragment_z > stored_z)))

@@ -135,14 +135,19 @@ SHADE_SPAN = '''
                         span_alive[i] = alive
                     if stage_limit == 3:
                         continue
-                    for i in range(last - first + 1):  # depth test and output merge
-                        px = first + i
-                        z24 = span_z24[i]
-                        if not span_alive[i] or (depth_test and not passes(depth_function, z24, depth[py, px])):
-                            continue
-                        color[py, px] = merge(color[py, px], span_color[i], color_mask)
-                        if depth_test and depth_write:
-                            depth[py, px] = z24
+                    color_row = color[py, first:last + 1]  # depth test and output merge, branch free (SIMD)
+                    if depth_test:
+                        depth_row = depth[py, first:last + 1]
+                        for i in range(last - first + 1):
+                            stored = depth_row[i]
+                            keep = span_alive[i] & depth_passes(depth_function, span_z24[i], stored)
+                            old = color_row[i]
+                            color_row[i] = merge(old, span_color[i], color_mask) if keep else old
+                            depth_row[i] = span_z24[i] if keep & depth_write else stored
+                    else:
+                        for i in range(last - first + 1):
+                            old = color_row[i]
+                            color_row[i] = merge(old, span_color[i], color_mask) if span_alive[i] else old
 '''
 SHADE_FRAGMENTS = '''
                     for i in range(last - first + 1):  # each fragment: depth test, shader, output merge
