@@ -38,24 +38,7 @@ def to_float(z24):
 
 @kernel
 def passes(function, fragment_z, stored_z):
-    if function == LESS:
-        return fragment_z < stored_z
-    if function == LEQUAL:
-        return fragment_z <= stored_z
-    if function == GREATER:
-        return fragment_z > stored_z
-    if function == GEQUAL:
-        return fragment_z >= stored_z
-    if function == EQUAL:
-        return fragment_z == stored_z
-    if function == NOTEQUAL:
-        return fragment_z != stored_z
-    return function == ALWAYS
-
-
-@kernel
-def depth_passes(function, fragment_z, stored_z):
-    """`passes` without branches, for loops LLVM vectorizes: the functions' codes are GL's bit patterns
-    (less = 1, equal = 2, greater = 4, and their unions)."""
+    """The depth test without branches, so that loops over spans vectorize: the functions' codes are GL's
+    bit patterns (less = 1, equal = 2, greater = 4, and their unions)."""
     return ((((function & 1) != 0) & (fragment_z < stored_z)) | (((function & 2) != 0) & (fragment_z == stored_z))
             | (((function & 4) != 0) & (fragment_z > stored_z)))

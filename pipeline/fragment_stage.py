@@ -140,7 +140,7 @@ SHADE_SPAN = '''
                         depth_row = depth[py, first:last + 1]
                         for i in range(last - first + 1):
                             stored = depth_row[i]
-                            keep = span_alive[i] & depth_passes(depth_function, span_z24[i], stored)
+                            keep = span_alive[i] & passes(depth_function, span_z24[i], stored)
                             old = color_row[i]
                             color_row[i] = merge(old, span_color[i], color_mask) if keep else old
                             depth_row[i] = span_z24[i] if keep & depth_write else stored

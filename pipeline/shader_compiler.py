@@ -350,7 +350,7 @@ def _module_source(program, key):
         "from pipeline.clipping import outcode",
         "from pipeline.viewport import window_of_shaded_vertex",
         "from pipeline.interpolation import setup_deltas, plane, evaluate",
-        "from pipeline.depth_test import to_z24, passes, depth_passes",
+        "from pipeline.depth_test import to_z24, passes",
         "from pipeline.output_merge import pack_unorm8, merge",
         "from pipeline.shader_compiler import registered_shaders",
         f"vertex_shader, fragment_shader = registered_shaders({key!r})",
