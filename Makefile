@@ -5,8 +5,9 @@
 #        libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri   -> headless EGL + llvmpipe
 #        libgomp1                                      -> OpenMP for Numba's parallel loops
 #        python3 python3-venv                          -> only to create .venv
-#   2. .venv (python3 -m venv) if missing; `pip install -r requirements.txt`
-#      whenever requirements.txt is newer than .venv/.requirements.stamp.
+#   2. .venv (python3 -m venv) if missing; `pip install -r requirements.txt` and the project itself
+#      (editable, so `.venv/bin/python my_scene.py` imports pipeline from any folder) whenever
+#      requirements.txt or pyproject.toml is newer than .venv/.requirements.stamp.
 #   3. run the tests / the demo comparison.
 
 SHELL := /bin/bash
@@ -69,8 +70,9 @@ system-deps:
 $(VPY): | system-deps
 	$(PYTHON) -m venv $(VENV)
 
-$(STAMP): requirements.txt | $(VPY)
+$(STAMP): requirements.txt pyproject.toml | $(VPY)
 	$(VPY) -m pip install -q -r requirements.txt
+	$(VPY) -m pip install -q --no-deps --no-build-isolation -e .
 	touch $@
 
 clean:

@@ -63,19 +63,21 @@ def machine():
     return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.machine()}"
 
 
-def stage_breakdown(frame):
-    from pipeline import draw
-    draw.stage_times = {}
-    try:
-        frame()
-        return {stage: draw.stage_times.get(stage, 0.0) * 1000 for stage in draw.STAGES}
-    finally:
-        draw.stage_times = None
+def stage_breakdown(scene):
+    """One frame's milliseconds per stage, on a context that compiles the stage-timing loop variants."""
+    import pipeline
+    from pipeline.draw import STAGES
+    ctx = pipeline.create_context(stage_timing=True)
+    frame, _, _ = scene(ctx)
+    frame()  # compiles or loads the variants
+    ctx.stage_times.clear()
+    frame()
+    return {stage: ctx.stage_times.get(stage, 0.0) * 1000 for stage in STAGES}
 
 
 def run(args):
     import pipeline
-    from pipeline import reference
+    from pipeline.tools import reference
 
     from .scenes import SCENES
     names = [n for n in SCENES if not args.only or any(o in n for o in args.only)]
@@ -107,7 +109,7 @@ def run(args):
                        identical=bool(np.array_equal(np.frombuffer(emulator_image, np.uint8),
                                                      np.frombuffer(reference_image, np.uint8))))
             if args.stages:
-                row["stages_ms"] = stage_breakdown(emulator_frame)
+                row["stages_ms"] = stage_breakdown(SCENES[name])
             rows.append(row)
     return {"machine": machine(), "llvmpipe": reference_ctx.info["GL_RENDERER"],
             "threads": pipeline.threads(), "rows": rows,

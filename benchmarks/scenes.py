@@ -2,7 +2,7 @@
 returns its RGBA bytes; it runs unchanged on the emulator and on a moderngl context."""
 import numpy as np
 
-from pipeline.scene import library_program
+from pipeline.tools.scene import library_program
 from pipeline.transforms import column_major, perspective, scale, translate
 
 DEPTH_TEST, CULL_FACE = 2, 4  # the same values in moderngl and pipeline

@@ -1,11 +1,20 @@
 """A GPU-style programmable graphics pipeline emulated on the CPU, checked pixel for pixel against Mesa's
-llvmpipe. `pipeline.create_context()` returns a context whose API mirrors moderngl's."""
-from .context import (BLEND, CULL_FACE, DEPTH_TEST, LINE_LOOP, LINE_STRIP, LINES, NOTHING, POINTS,
-                      PROGRAM_POINT_SIZE, RASTERIZER_DISCARD, TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES, Context,
-                      Error, create_context)
-from .jit import threads
-from .shader_compiler import ShaderCompileError
+llvmpipe. `pipeline.create_context()` returns a context whose API mirrors moderngl's.
 
-__all__ = ["create_context", "threads", "Context", "Error", "ShaderCompileError", "NOTHING", "BLEND", "DEPTH_TEST",
+The package, by concern: api/ (the moderngl surface), geometry/, raster/, fragment/ (the stages),
+shading/ and glsl (the shader dialect), compiler/ and kernels/ (Python shaders to compiled stage loops),
+draw (one draw through the stages), state (the fixed-function state), tools/ (reference OpenGL, scenes,
+compare, fuzz)."""
+# the context and its errors
+from .api.context import Context, create_context
+from .api.errors import Error
+from .compiler.errors import ShaderCompileError
+# moderngl's constants
+from .api.constants import (BLEND, CULL_FACE, DEPTH_TEST, LINE_LOOP, LINE_STRIP, LINES, NOTHING, POINTS,
+                            PROGRAM_POINT_SIZE, RASTERIZER_DISCARD, TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES)
+# how many threads the stage loops use
+from .kernels.jit import threads
+
+__all__ = ["create_context", "Context", "Error", "ShaderCompileError", "threads", "NOTHING", "BLEND", "DEPTH_TEST",
            "CULL_FACE", "RASTERIZER_DISCARD", "PROGRAM_POINT_SIZE", "POINTS", "LINES", "LINE_LOOP", "LINE_STRIP",
            "TRIANGLES", "TRIANGLE_STRIP", "TRIANGLE_FAN"]

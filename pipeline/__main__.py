@@ -13,8 +13,8 @@ import sys
 
 # name -> (module, one-line help)
 SUBCOMMANDS = {
-    "compare": ("pipeline.compare", "draw a scene on the emulator and on OpenGL and compare"),
-    "fuzz": ("pipeline.fuzz", "draw random scenes on both and shrink any that differ"),
+    "compare": ("pipeline.tools.compare", "draw a scene on the emulator and on OpenGL and compare"),
+    "fuzz": ("pipeline.tools.fuzz", "draw random scenes on both and shrink any that differ"),
 }
 
 

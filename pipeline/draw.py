@@ -1,83 +1,19 @@
 """One draw call through every stage, in order (llvmpipe's draw -> setup -> rasterize -> shade):
 vertex fetch and shading, primitive assembly, clipping, perspective divide and viewport, then
-rasterization with the fragment stage, depth test and output merge. Each stage is its own module."""
+rasterization with the fragment stage, depth test and output merge. Each stage is its own module; this one
+plans a draw (DrawPlan) and drives its batches through them.
+
+`draw_triangles` draws; `draw_triangles_timed` draws the same and adds each stage's time to a dict, running
+the timing variants of the fragment loop (kernels.fragment_loop.STAGES) to split its fused stages."""
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import clipping, fragment_stage, primitive_assembly, vertex_stage, viewport
-from .formats import decode_field
-
-
-class DrawError(ValueError):
-    """A draw that cannot be carried out as asked: the message says which input is wrong."""
-
-
-@dataclass
-class FragmentState:
-    """The fixed-function state the fragment loop reads."""
-    cull_mode: int
-    front_is_ccw: bool
-    depth_test: bool
-    depth_function: int
-    depth_write: bool
-    color_mask: tuple
-
-
-def vertex_sequence(index_data, element_size, first, count):
-    """The vertex indices the draw walks through, in order: from the index buffer, or first..first+count."""
-    if index_data is None:
-        return np.arange(first, first + count, dtype=np.int64)
-    dtype = {1: np.uint8, 2: np.uint16, 4: np.uint32}[element_size]
-    available = len(index_data) // element_size
-    if first + count > available:
-        raise DrawError(f"the draw reads indices {first}..{first + count - 1} but the index buffer holds "
-                        f"{available} indices of {element_size} bytes")
-    return np.frombuffer(index_data, dtype=dtype, count=count, offset=first * element_size)
-
-
-def fetch_attributes(program, bindings, largest_vertex, instances):
-    """The shader's attributes as arrays, checking that every row the draw reads exists."""
-    attributes = {}
-    for variable in program.vertex.inputs:
-        if variable.name in ("gl_VertexID", "gl_InstanceID"):
-            continue
-        binding = bindings[variable.name]
-        data = binding.buffer.data
-        rows = len(data) // binding.format.stride if binding.format.stride else 0
-        if binding.format.divisor == 0:
-            needed = largest_vertex + 1
-            what = f"vertex {needed - 1}"
-        else:
-            needed = (instances - 1) // binding.format.divisor + 1 if instances else 0
-            what = f"instance {instances - 1}"
-        if needed > rows:
-            raise DrawError(f"attribute {variable.name!r}: the draw reads {what} but its buffer "
-                            f"({len(data)} bytes, format {binding.format.text!r}) holds only {rows}")
-        integer = variable.type in ("int", "bool")
-        if integer != (binding.field.kind in ("i", "u")):
-            raise DrawError(f"attribute {variable.name!r} is {variable.type} in the shader but its buffer "
-                            f"format {binding.format.text!r} gives {'integers' if not integer else 'floats'}")
-        array = decode_field(data, binding.format, binding.field, rows, variable.size, integer)
-        attributes[variable.name] = (array.reshape(-1), binding.format.divisor)
-    return attributes
-
-
-STAGES = ("vertex", "clip", "setup", "raster", "fragment", "output")
-stage_times = None  # set to a dict to accumulate seconds per stage (benchmarks --stages); slows draws
-
-
-class _StageClock:
-    """Adds the time since the last tick to stage_times[stage]."""
-
-    def __init__(self):
-        self.last = time.perf_counter()
-
-    def tick(self, stage):
-        now = time.perf_counter()
-        stage_times[stage] = stage_times.get(stage, 0.0) + now - self.last
-        self.last = now
+from .geometry import clipping, primitive_assembly, viewport
+from .geometry.vertex_fetch import DrawError, fetch_attributes, vertex_sequence  # noqa: F401 (re-exported)
+from .kernels import fragment_loop
+from .kernels.jit import threads
 
 
 BATCH_TRIANGLES = 1 << 16  # triangles per pass through the stages: memory stays bounded whatever the draw
@@ -96,7 +32,32 @@ class Batch:
     fetched_starts: np.ndarray    # where each segment's run of fetched_slots starts (and a last end)
     first_instance: int
     instances: int
-    vertex_calls: dict = field(default_factory=dict)  # vertex_stage.run's arguments and outputs, per program
+    vertex_outputs: dict = field(default_factory=dict)  # per compiled program: its VertexOutputs for this batch
+
+    def __post_init__(self):
+        self.n_per_instance = max(len(self.vertex_ids), 1)
+        self.n_slots = len(self.vertex_ids) * self.instances
+
+
+@dataclass
+class VertexOutputs:
+    """What the vertex loop writes for a batch's (instance, vertex) slots: clip positions, varyings (one
+    column per component), window coordinates (x, y, z, 1/w) and outcodes."""
+    positions: np.ndarray
+    varyings: np.ndarray
+    window: np.ndarray
+    codes: np.ndarray
+
+    @classmethod
+    def of(cls, batch, compiled):
+        """The batch's outputs for a program, made once and reused."""
+        outputs = batch.vertex_outputs.get(id(compiled))
+        if outputs is None or outputs[0] is not compiled:
+            n = batch.n_slots
+            outputs = batch.vertex_outputs[id(compiled)] = (compiled, cls(
+                np.empty(n * 4, np.float32), np.empty(n * compiled.program.varying_width, np.float32),
+                np.empty((n, 4), np.float32), np.empty(n, np.int32)))
+        return outputs[1]
 
 
 class DrawPlan:
@@ -109,7 +70,7 @@ class DrawPlan:
     def __init__(self, program, bindings, sequence, mode, instances, indexed, element_size):
         self.sequence, self.mode = sequence, mode
         self.n_triangles = primitive_assembly.triangle_count(mode, len(sequence))
-        self.attributes, self.ranges, self._kept = {}, [], []
+        self.attributes, self.ranges, self._kept = [], [], []
         if self.n_triangles == 0:
             return
         per_instance = any(b.format.divisor for b in bindings.values())
@@ -147,18 +108,67 @@ class DrawPlan:
                      first_instance=first_instance, instances=n_instances)
 
 
-def draw_triangles(compiled, plan, uniforms, color, depth, view, state):
-    """Draw the planned triangles into the colour and depth arrays. The framebuffer is written in draw
-    order whatever the batching, so the result does not depend on it. A draw of several batches that fails
-    part way (an error, Ctrl-C) restores the framebuffer it was drawing into."""
-    saved = (color.copy(), depth.copy()) if len(plan) > 1 or compiled.debug else None
-    try:
+def draw_triangles(kernels, plan, uniforms, color, depth, state):
+    """Draw the planned triangles into the colour and depth arrays. `kernels` maps a fragment-loop variant
+    to the program's CompiledProgram (only DRAW is used here), `uniforms` is (vertex, fragment) tuples of the
+    uniform arrays in the shaders' order. The framebuffer is written in draw order whatever the batching,
+    so the result does not depend on it. A draw of several batches that fails part way (an error, Ctrl-C)
+    restores the framebuffer it was drawing into."""
+    compiled = kernels[fragment_loop.DRAW]
+    n_threads = 1 if compiled.debug else threads()
+    with _restored_on_failure(plan, compiled, color, depth):
         for batch in plan:
-            _draw_batch(compiled, plan.attributes, uniforms, batch, color, depth, view, state)
-    except BaseException:
-        if saved is not None:
-            color[...], depth[...] = saved
-        raise
+            triangles, through_pipeline, window, varyings = _geometry(compiled, plan, uniforms[0], batch, state)
+            compiled.call_fragment_kernel(compiled.run_fragment_stage, triangles, through_pipeline, window,
+                                          varyings, uniforms[1], color, depth, state, n_threads)
+
+
+def draw_triangles_timed(kernels, plan, uniforms, color, depth, state, stage_times):
+    """draw_triangles, adding each stage's seconds to stage_times (STAGES). The fused raster-and-fragment
+    loop is timed by running its variants that stop after each stage, then the drawing one."""
+    compiled = kernels[fragment_loop.DRAW]
+    n_threads = 1 if compiled.debug else threads()
+    with _restored_on_failure(plan, compiled, color, depth):
+        for batch in plan:
+            start = time.perf_counter()
+            outputs = _vertex_stage(compiled, plan, uniforms[0], batch, state)
+            after_vertex = time.perf_counter()
+            triangles, through_pipeline, window, varyings = _clip_stage(compiled, batch, outputs, state)
+            _add(stage_times, "vertex", after_vertex - start)
+            _add(stage_times, "clip", time.perf_counter() - after_vertex)
+            cumulative = []
+            for stage in fragment_loop.STAGES:  # each variant also runs the stages before its own
+                variant = kernels[stage]
+                start = time.perf_counter()
+                variant.call_fragment_kernel(variant.run_fragment_stage, triangles, through_pipeline, window,
+                                             varyings, uniforms[1], color, depth, state, n_threads)
+                cumulative.append(time.perf_counter() - start)
+            for stage, before, after in zip(fragment_loop.STAGES, [0.0] + cumulative, cumulative):
+                _add(stage_times, stage, max(after - before, 0.0))
+
+
+STAGES = ("vertex", "clip") + fragment_loop.STAGES
+
+
+def _add(stage_times, stage, seconds):
+    stage_times[stage] = stage_times.get(stage, 0.0) + seconds
+
+
+class _restored_on_failure:
+    """Keeps a copy of the framebuffer while a draw of several batches (or a debug draw) runs, and puts it
+    back if the draw fails part way."""
+
+    def __init__(self, plan, compiled, color, depth):
+        self.color, self.depth = color, depth
+        self.saved = (color.copy(), depth.copy()) if len(plan) > 1 or compiled.debug else None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, error, trace):
+        if kind is not None and self.saved is not None:
+            self.color[...], self.depth[...] = self.saved
+        return False
 
 
 def _batches(segments, n_triangles, instances):
@@ -174,37 +184,33 @@ def _batches(segments, n_triangles, instances):
             yield instance, 1, first, min(first + per_batch, segments.count)
 
 
-def _draw_batch(compiled, attributes, uniforms, batch, color, depth, view, state):
-    """One batch through every stage."""
-    program = compiled.program
-    clock = _StageClock() if stage_times is not None else None
-    scale, translate = viewport.viewport_transform_constants(view)
-    positions, varyings, window, codes, outside = vertex_stage.run(compiled, attributes, uniforms, batch, scale,
-                                                                   translate)
-    if clock:
-        clock.tick("vertex")
-    if outside:  # some vertex is outside a clip plane: Mesa's pipeline and the clipper
-        through_pipeline = clipping.through_pipeline(codes, batch.fetched_slots, batch.fetched_starts,
-                                                     batch.segment_of_triangle, batch.instances, len(batch.vertex_ids))
-        _, window, varyings, triangles, through_pipeline = clipping.clip_triangles(
-            positions, window, varyings, batch.triangles, codes, through_pipeline, program.interpolation_modes,
-            scale, translate)
-    else:
-        triangles = batch.triangles
-        through_pipeline = np.zeros(len(triangles), np.bool_)
-    if clock:
-        clock.tick("clip")
-    arguments = (compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state)
-    if clock:  # the fused loop, run stopping after each of its stages in turn, then whole
-        cumulative = []
-        for limit in (1, 2, 3, 4):
-            start = time.perf_counter()
-            fragment_stage.run(*arguments, stage_limit=limit)
-            cumulative.append(time.perf_counter() - start)
-        for stage, before, after in zip(("setup", "raster", "fragment", "output"), [0.0] + cumulative, cumulative):
-            stage_times[stage] = stage_times.get(stage, 0.0) + max(after - before, 0.0)
-        return
-    fragment_stage.run(*arguments)
+def _vertex_stage(compiled, plan, vertex_uniforms, batch, state):
+    scale, translate = viewport.viewport_transform_constants(state.viewport)
+    outputs = VertexOutputs.of(batch, compiled)
+    outputs.outside = compiled.call_vertex_kernel(compiled.run_vertex_shader, batch, plan.attributes,
+                                                  vertex_uniforms, scale, translate, outputs)
+    return outputs
+
+
+def _clip_stage(compiled, batch, outputs, state):
+    """The batch's triangles after clipping: (triangles, through_pipeline, window, varyings)."""
+    n_slots = batch.n_slots
+    window = outputs.window
+    varyings = outputs.varyings.reshape(n_slots, -1)
+    if not outputs.outside:
+        return batch.triangles, np.zeros(len(batch.triangles), np.bool_), window, varyings
+    # some vertex is outside a clip plane: Mesa's pipeline and the clipper
+    scale, translate = viewport.viewport_transform_constants(state.viewport)
+    through_pipeline = clipping.through_pipeline(outputs.codes, batch.fetched_slots, batch.fetched_starts,
+                                                 batch.segment_of_triangle, batch.instances, len(batch.vertex_ids))
+    _, window, varyings, triangles, through_pipeline = clipping.clip_triangles(
+        outputs.positions.reshape(n_slots, 4), window, varyings, batch.triangles, outputs.codes, through_pipeline,
+        compiled.program.interpolation_modes, scale, translate)
+    return triangles, through_pipeline, window, varyings
+
+
+def _geometry(compiled, plan, vertex_uniforms, batch, state):
+    return _clip_stage(compiled, batch, _vertex_stage(compiled, plan, vertex_uniforms, batch, state), state)
 
 
 def _shaded_vertices(corners, fetched_ids):

@@ -8,10 +8,10 @@ triangles (T, 3). Output vertices are the input ones followed by the clipper's n
 coordinates Mesa computes with separately rounded C arithmetic (see viewport.py).
 """
 import numpy as np
-from .jit import kernel
+from ..kernels.jit import kernel
+from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
 from .viewport import window_of_clipped_vertex
 
-SMOOTH, FLAT, NOPERSPECTIVE = 0, 1, 2
 MAX_POLYGON = 3 + 6  # each plane adds at most one vertex to a convex polygon
 
 # Planes as (a, b, c, d): inside iff a*x + b*y + c*z + d*w >= 0, in Mesa's order (bit i of the outcode).

@@ -5,7 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-POINTS, LINES, LINE_LOOP, LINE_STRIP, TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN = 0, 1, 2, 3, 4, 5, 6
+from ..api.constants import TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES
+
 TRIANGLE_MODES = (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)
 
 

@@ -6,7 +6,7 @@ Pixel (px, py) is covered iff all three edge functions are > 0 at its centre. Wi
 """
 import numpy as np
 
-from .jit import kernel
+from ..kernels.jit import kernel
 
 SUBPIXEL_BITS = 8
 FIXED_ONE = 1 << SUBPIXEL_BITS

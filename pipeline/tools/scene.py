@@ -48,7 +48,7 @@ __all__ = [
     "render_both",
 ]
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
+REPO_ROOT = Path(__file__).resolve().parents[2]
 GLSL_DIR = REPO_ROOT / "glsl_reference"
 DEFAULT_BACKGROUND = (0, 0, 0, 0)
 
@@ -98,15 +98,18 @@ def program_pair(ctx, python=None, glsl=None, **kwargs):
 
 
 def _module_name(path: Path) -> str:
+    """The file's name and a hash of its contents, not of where it is: a scene copied or moved elsewhere
+    keeps its module name, so the compiled kernels cached for its shaders still find it."""
     stem = re.sub(r"\W", "_", path.stem)
-    digest = hashlib.sha1(str(path).encode()).hexdigest()[:10]
+    digest = hashlib.sha1(path.read_bytes()).hexdigest()[:10]
     return f"_scene_{stem}_{digest}"
 
 
 def load_scene(path, reload: bool = False):
-    """Import a scene file as a module, registered in sys.modules under a name
-    made of the file name and a hash of its absolute path. A second call for
-    the same file returns the same module unless reload=True."""
+    """Import a scene file as a module, registered in sys.modules under a name made of the file name and a
+    hash of its contents. The scene's own folder is first on the import path while it loads, so it imports
+    the modules beside it (its shaders), not others of the same name. A second call for the same file
+    returns the same module unless reload=True."""
     path = Path(path).resolve()
     if not path.is_file():
         raise FileNotFoundError(f"scene file not found: {path}")
@@ -116,11 +119,14 @@ def load_scene(path, reload: bool = False):
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
+    sys.path.insert(0, str(path.parent))
     try:
         spec.loader.exec_module(module)
     except BaseException:
         sys.modules.pop(name, None)
         raise
+    finally:
+        sys.path.remove(str(path.parent))
     if not callable(getattr(module, "render", None)):
         sys.modules.pop(name, None)
         raise ValueError(f"scene {path} defines no render(ctx) function")
@@ -160,7 +166,7 @@ def _emulator_context():
 
 
 def _reference_context():
-    from pipeline import reference
+    from pipeline.tools import reference
 
     ctx = reference.create_context()
     reference.reset_state(ctx)

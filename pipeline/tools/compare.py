@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline.scene import background_of, load_scene, render_both
+from pipeline.tools.scene import background_of, load_scene, render_both
 
 DEFAULT_OUT = "compare_output"
 COVERAGE_COLOUR = (255, 0, 255)  # magenta

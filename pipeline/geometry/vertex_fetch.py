@@ -1,5 +1,6 @@
-"""moderngl buffer format strings ("3f 3f", "4f1 /i", "2i 12x", ...) and the decoding of buffer bytes into
-the float32 / int32 arrays the vertex stage reads (one array per attribute, structure of arrays)."""
+"""Vertex fetch: moderngl buffer format strings ("3f 3f", "4f1 /i", "2i 12x", ...), the decoding of buffer
+bytes into the float32 / int32 arrays the vertex stage reads (one array per attribute, structure of arrays),
+and the draw's vertex indices, with every row the draw reads checked to exist."""
 import re
 from dataclasses import dataclass
 
@@ -90,3 +91,45 @@ def decode_field(data: bytes, fmt: BufferFormat, field: Field, rows: int, compon
     if field.kind == "f" and field.size == 1 and not integer:
         out[:, :n] /= np.float32(255)
     return out
+
+
+class DrawError(ValueError):
+    """A draw that cannot be carried out as asked: the message says which input is wrong."""
+
+
+def vertex_sequence(index_data, element_size, first, count):
+    """The vertex indices the draw walks through, in order: from the index buffer, or first..first+count."""
+    if index_data is None:
+        return np.arange(first, first + count, dtype=np.int64)
+    dtype = {1: np.uint8, 2: np.uint16, 4: np.uint32}[element_size]
+    available = len(index_data) // element_size
+    if first + count > available:
+        raise DrawError(f"the draw reads indices {first}..{first + count - 1} but the index buffer holds "
+                        f"{available} indices of {element_size} bytes")
+    return np.frombuffer(index_data, dtype=dtype, count=count, offset=first * element_size)
+
+
+def fetch_attributes(program, bindings, largest_vertex, instances):
+    """The shader's attributes as (flat array, divisor) pairs in its order, checking that every row the draw
+    reads exists."""
+    attributes = []
+    for variable in program.vertex.attributes:
+        binding = bindings[variable.name]
+        data = binding.buffer.data
+        rows = len(data) // binding.format.stride if binding.format.stride else 0
+        if binding.format.divisor == 0:
+            needed = largest_vertex + 1
+            what = f"vertex {needed - 1}"
+        else:
+            needed = (instances - 1) // binding.format.divisor + 1 if instances else 0
+            what = f"instance {instances - 1}"
+        if needed > rows:
+            raise DrawError(f"attribute {variable.name!r}: the draw reads {what} but its buffer "
+                            f"({len(data)} bytes, format {binding.format.text!r}) holds only {rows}")
+        integer = variable.is_integer
+        if integer != (binding.field.kind in ("i", "u")):
+            raise DrawError(f"attribute {variable.name!r} is {variable.type} in the shader but its buffer "
+                            f"format {binding.format.text!r} gives {'integers' if not integer else 'floats'}")
+        array = decode_field(data, binding.format, binding.field, rows, variable.size, integer)
+        attributes.append((array.reshape(-1), binding.format.divisor))
+    return attributes

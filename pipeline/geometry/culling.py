@@ -3,7 +3,7 @@
 The area is dx01*dy20 - dx20*dy01 of the snapped window coordinates; with GL's y-up window coordinates
 (an FBO: no flip), a counter-clockwise triangle has a negative area.
 """
-from .jit import kernel
+from ..kernels.jit import kernel
 
 CULL_NONE, CULL_FRONT, CULL_BACK, CULL_FRONT_AND_BACK = 0, 1, 2, 3
 

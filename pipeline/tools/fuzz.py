@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .glsl import flat, noperspective, vec3, vec4
+from ..glsl import flat, noperspective, vec3, vec4
 from .scene import program_pair
 
 DEPTH_TEST, CULL_FACE = 2, 4                    # the same values in moderngl and pipeline
@@ -230,7 +230,7 @@ def classify(emulated, expected):
 
 def _as_triangle_list(draw):
     """The draw rewritten as a non-indexed TRIANGLES list of the same triangles in the same order."""
-    from .primitive_assembly import triangle_order
+    from ..geometry.primitive_assembly import triangle_order
     sequence = np.asarray(draw.indices if draw.indices else range(len(draw.vertices)), np.int64)
     order = sequence[triangle_order(MODES[draw.mode], len(sequence))]
     vertices = np.asarray(draw.vertices)[order.reshape(-1)]
@@ -279,7 +279,7 @@ def shrink(case, renderers, kind, budget=400):
 
 
 SCENE_TEMPLATE = '''"""Minimal case found by `python -m pipeline fuzz` ({kind}): {where}."""
-from pipeline.fuzz import Case, render_case
+from pipeline.tools.fuzz import Case, render_case
 
 SIZE = {size}
 BACKGROUND = (0, 0, 0, 0)

@@ -10,27 +10,32 @@ every n-th band of 16 rows and walks all triangles in order, so the result is th
         equivalent, since shaders cannot write depth), the fragment shader, discard, colour write
         (UNORM8) and depth write.
 
-The generic parts are the functions of rasterizer.py, culling.py, interpolation.py, depth_test.py and
-output_merge.py; this module writes the loop that calls them around the program's fragment shader, with
-each varying component's interpolation spelled out (the qualifiers are known when the program is made).
-Each covered row span is interpolated first, as float32 arrays in a loop LLVM vectorizes, then walked
-fragment by fragment. `stage_limit` stops early, to time the stages: 1 after setup, 2 after coverage,
-interpolation and the depth test, 3 after the fragment shader (no writes), 4 runs everything.
-"""
-from .clipping import FLAT, NOPERSPECTIVE, SMOOTH
-from .jit import threads
-from .output_merge import write_mask
-from .vertex_stage import call_arguments, load_expression
+The generic parts are the functions of raster/, geometry/culling.py and fragment/; this module writes the
+loop that calls them around the program's fragment shader, with each varying component's interpolation
+spelled out (the qualifiers are known when the program is made). Each covered row span is interpolated
+first, as float32 arrays in a loop LLVM vectorizes, then walked fragment by fragment. Its parameters are
+declared in kernels.interface.
 
-LOOP = '''
+Stage timing is a variant of the loop, chosen when it is generated (`STAGES`): the variant for a stage
+stops after it (setup: plane equations only; raster: coverage, interpolation and, for fragment-by-fragment
+shading, the depth test; fragment: the shader, without writes). The drawing variant has no such code.
+"""
+from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
+from .interface import check_template, user_name
+from .vertex_loop import uniform_loads
+
+STAGES = ("setup", "raster", "fragment", "output")   # the timed stages of this loop; "output" draws
+DRAW = "output"
+
+LOOP = check_template('''
 @parallel_kernel
-def run_fragment_stage({arguments}, n_threads):
+def run_fragment_stage({parameters}):
     for part in prange(n_threads):  # each thread owns every n_threads-th band of rows, and sees every triangle
-        run_fragment_part(part, n_threads, {arguments})
+        run_fragment_part(part, {parameters})
 
 
 @kernel
-def run_fragment_part(part_index, n_threads, {arguments}):
+def run_fragment_part(part_index, {parameters}):
     """One thread's share of run_fragment_stage (a function of its own: Numba's parallel compilation
     then has only the small loop above to transform)."""
 {uniform_loads}
@@ -65,8 +70,8 @@ def run_fragment_part(part_index, n_threads, {arguments}):
             area = signed_area(sx0, sy0, sx1, sy1, sx2, sy2)
             if area == 0:
                 continue
-            gl_FrontFacing = is_front_facing(area, front_is_ccw)
-            if is_culled(gl_FrontFacing, cull_mode):
+            front_facing = is_front_facing(area, front_is_ccw)
+            if is_culled(front_facing, cull_mode):
                 continue
             if area < 0:  # llvmpipe sets up (v1, v0, v2), keeping the last (provoking) vertex
                 i0, i1 = i1, i0
@@ -81,7 +86,7 @@ def run_fragment_part(part_index, n_threads, {arguments}):
             z_a0 = z_dadx = z_dady = w_a0 = w_dadx = w_dady = zero
 {plane_defaults}
             for band in range(py_first >> BAND_BITS, (py_last >> BAND_BITS) + 1):
-                if band % n_threads != part or (planes_ready and stage_limit == 1):
+                if band % n_threads != part{setup_only_skip}:
                     continue
                 for py in range(max(py_first, band << BAND_BITS), min(py_last, ((band + 1) << BAND_BITS) - 1) + 1):
                     if px_last - px_first < NARROW:  # a few pixels: testing them beats dividing
@@ -90,7 +95,7 @@ def run_fragment_part(part_index, n_threads, {arguments}):
                     else:
                         first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py,
                                                    px_first, px_last)
-                    if first > last and (planes_ready or stage_limit > 1):
+                    if first > last{setup_only_empty}:
                         continue
                     if not planes_ready:  # plane equations only for triangles that cover a pixel
                         planes_ready = True
@@ -102,8 +107,7 @@ def run_fragment_part(part_index, n_threads, {arguments}):
                         w_a0, w_dadx, w_dady = plane(window[i0, 3], window[i1, 3], window[i2, 3],
                                                      x0, y0, dx01, dy01, dx20, dy20)
 {plane_setup}
-                    if stage_limit == 1:
-                        break
+{stop_after_setup}
                     fy = np.float32(py)
                     for i in range(last - first + 1):  # the span's depth and varyings, as arrays (SIMD)
                         fx = np.float32(first + i)
@@ -115,26 +119,30 @@ def run_fragment_part(part_index, n_threads, {arguments}):
                         w = one / inverse_w
 {interpolate}
 {shading}
-'''
+''')
 
 
-# Straight-line shaders run over the whole span, where LLVM vectorizes them, and the depth test follows;
-# others run fragment by fragment after the depth test, so that rejected fragments cost nothing.
-SHADE_SPAN = '''
-                    if stage_limit == 2:
-                        continue
-                    for i in range(last - first + 1):  # the fragment shader over the span
-                        px = first + i
+# One fragment's inputs and the shader's call, in both ways of shading.
+CALL_SHADER = check_template('''
                         fx = np.float32(px)
                         z = span_z[i]
                         inverse_w = span_inverse_w[i]
 {varying_loads}
 {input_loads}
                         out_color, alive = fragment_shader({shader_arguments})
+''')
+
+
+# Straight-line shaders run over the whole span, where LLVM vectorizes them, and the depth test follows;
+# others run fragment by fragment after the depth test, so that rejected fragments cost nothing.
+SHADE_SPAN = check_template('''
+{stop_after_raster}
+                    for i in range(last - first + 1):  # the fragment shader over the span
+                        px = first + i
+{call_shader}
                         span_color[i] = pack_unorm8(out_color)
                         span_alive[i] = alive
-                    if stage_limit == 3:
-                        continue
+{stop_after_fragment}
                     color_row = color[py, first:last + 1]  # depth test and output merge, branch free (SIMD)
                     if depth_test:
                         depth_row = depth[py, first:last + 1]
@@ -148,27 +156,22 @@ SHADE_SPAN = '''
                         for i in range(last - first + 1):
                             old = color_row[i]
                             color_row[i] = merge(old, span_color[i], color_mask) if span_alive[i] else old
-'''
-SHADE_FRAGMENTS = '''
+''')
+SHADE_FRAGMENTS = check_template('''
                     for i in range(last - first + 1):  # each fragment: depth test, shader, output merge
                         px = first + i
                         z24 = span_z24[i]
                         if depth_test and not passes(depth_function, z24, depth[py, px]):
                             continue
-                        if stage_limit == 2:
+{stop_after_raster}
+{call_shader}
+                        if not alive:
                             continue
-                        fx = np.float32(px)
-                        z = span_z[i]
-                        inverse_w = span_inverse_w[i]
-{varying_loads}
-{input_loads}
-                        out_color, alive = fragment_shader({shader_arguments})
-                        if not alive or stage_limit == 3:
-                            continue
+{stop_after_fragment}
                         color[py, px] = merge(color[py, px], pack_unorm8(out_color), color_mask)
                         if depth_test and depth_write:
                             depth[py, px] = z24
-'''
+''')
 
 
 def _plane_code(program):
@@ -195,41 +198,50 @@ def _plane_code(program):
     return code
 
 
-def generate_loop(program):
+def _stop(variant, stage, statement, indent):
+    """The statement that ends the timing variant for `stage` there; nothing in the others."""
+    return f"{' ' * indent}{statement}  # timing variant: stop after {stage}" if variant == stage else ""
+
+
+def generate(program, interface, variant=DRAW):
+    """The loop's source; `variant` is DRAW, or the stage (STAGES) after which a timing variant stops."""
+    assert variant in STAGES, variant
     shader = program.fragment
     offsets = program.varying_offsets
-    uniforms = [f"    {v.name} = {load_expression(v, 'u_' + v.name, 0)}" for v in shader.uniforms]
-    inputs = []
-    for v in shader.inputs:
+    inputs, arguments = [], []
+    for i, v in enumerate(shader.inputs):
+        name = user_name("input", i)
         if v.name == "gl_FragCoord":
-            inputs.append("                        gl_FragCoord = vec4(fx + half, fy + half, z, inverse_w)")
-        elif v.name in offsets:
-            components = [f"v{offsets[v.name] + i}" for i in range(v.size)]
-            inputs.append(f"                        {v.name} = " + (components[0] if v.type == "float" else
-                                                                    f"{v.type}({', '.join(components)})"))
+            inputs.append(f"                        {name} = vec4(fx + half, fy + half, z, inverse_w)")
+        elif v.name == "gl_FrontFacing":
+            name = "front_facing"
+        else:
+            components = [f"v{offsets[v.name] + c}" for c in range(v.size)]
+            inputs.append(f"                        {name} = " + (components[0] if v.type == "float" else
+                                                                 f"{v.type}({', '.join(components)})"))
+        arguments.append(name)
+    arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
     code = _plane_code(program)
-    shading = (SHADE_SPAN if shader.straight_line else SHADE_FRAGMENTS).format(
+    span = shader.straight_line
+    indent = 20 if span else 24
+    call_shader = CALL_SHADER.format(
         varying_loads="\n".join(code["varying_loads"]) or "                        pass",
         input_loads="\n".join(inputs) or "                        pass",
-        shader_arguments=call_arguments(shader)).strip("\n")
-    arguments = ("triangles, through_pipeline, window, varyings, " + "".join(f"u_{v.name}, " for v in shader.uniforms)
-                 + "color, depth, color_mask, cull_mode, front_is_ccw, depth_test, depth_function, depth_write, "
-                 "stage_limit")
+        shader_arguments=", ".join(arguments)).strip("\n")
+    shading = (SHADE_SPAN if span else SHADE_FRAGMENTS).format(
+        call_shader=call_shader,
+        stop_after_raster=_stop(variant, "raster", "continue", indent),
+        stop_after_fragment=_stop(variant, "fragment", "continue", indent)).strip("\n")
+    setup_only = variant == "setup"
     return LOOP.format(
+        parameters=interface.parameter_list,
         shading=shading,
-        arguments=arguments,
-        uniform_loads="\n".join(uniforms) or "    pass",
+        uniform_loads=uniform_loads(shader, "    "),
         plane_defaults="\n".join(code["defaults"]) or "            pass",
         plane_setup="\n".join(code["setup"]) or "                        pass",
         span_arrays="\n".join(code["span_arrays"]) or "        pass",
         interpolate="\n".join(code["interpolate"]) or "                        pass",
+        setup_only_skip=" or planes_ready" if setup_only else "",
+        setup_only_empty=" and planes_ready" if setup_only else "",
+        stop_after_setup=_stop(variant, "setup", "break", 20),
     )
-
-
-def run(compiled, triangles, through_pipeline, window, varyings, uniforms, color, depth, state, stage_limit=4):
-    """`color` is the packed RGBA8 framebuffer, (H, W) uint32."""
-    compiled.run_fragment_stage(
-        triangles, through_pipeline, window, varyings,
-        *[uniforms[name] for name in compiled.fragment_uniforms],
-        color, depth, write_mask(state.color_mask), state.cull_mode, state.front_is_ccw, state.depth_test,
-        state.depth_function, state.depth_write, stage_limit, 1 if compiled.debug else threads())

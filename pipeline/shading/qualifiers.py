@@ -1,6 +1,10 @@
 """The parts of the shader dialect that are not value types: interpolation qualifiers for varyings and
 `discard()`. Re-exported by pipeline.glsl, so a shader module needs only `from pipeline.glsl import *`."""
 
+# A varying component's interpolation, as the clipper and the fragment loop receive it (one int8 each).
+SMOOTH, FLAT, NOPERSPECTIVE = 0, 1, 2
+INTERPOLATION_CODES = {"smooth": SMOOTH, "flat": FLAT, "noperspective": NOPERSPECTIVE}
+
 
 class Qualified:
     """A varying's type with its interpolation qualifier, e.g. `flat(vec3)` in a return annotation."""

@@ -9,9 +9,9 @@ per-vertex functions as they make the vertices.
 from functools import lru_cache
 
 import numpy as np
-from .jit import kernel
+from ..kernels.jit import kernel
 
-from .glsl import fused_multiply_add as fma
+from ..shading.llvmpipe_math import fused_multiply_add as fma
 
 
 MAX_VIEWPORT_SIZE = 16384         # llvmpipe's limit (PIPE_CAP / main/viewport.c clamp_viewport)

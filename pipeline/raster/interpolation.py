@@ -7,8 +7,8 @@ vertices and multiplied by the reciprocal of the interpolated 1/w per pixel.
 """
 import numpy as np
 
-from .glsl import fused_multiply_add as fma
-from .jit import kernel
+from ..shading.llvmpipe_math import fused_multiply_add as fma
+from ..kernels.jit import kernel
 
 _HALF = np.float32(0.5)
 _ONE = np.float32(1.0)

@@ -1,0 +1,160 @@
+"""moderngl.Context's counterpart: fixed-function state and the factories of the other objects."""
+import numpy as np
+
+from ..draw import DrawError, draw_triangles, draw_triangles_timed
+from ..fragment import depth_test, output_merge
+from ..geometry import culling
+from ..state import PipelineState
+from . import constants
+from .buffer import Buffer
+from .constants import CULL_FACE, DEPTH_TEST, NOTHING, RASTERIZER_DISCARD
+from .errors import Error
+from .framebuffer import Framebuffer
+from .program import Program
+from .renderbuffer import Renderbuffer
+from .vertex_array import VertexArray, detect_format
+
+_CULL_FACES = {"back": culling.CULL_BACK, "front": culling.CULL_FRONT,
+               "front_and_back": culling.CULL_FRONT_AND_BACK}
+
+
+class Context:
+    """The emulator's context (pipeline.create_context())."""
+
+    def __init__(self, debug=False, stage_timing=False):
+        self.debug = debug
+        self.stage_times = {} if stage_timing else None   # seconds per draw.STAGES, summed over the draws
+        self.fbo = None
+        self._active_color_mask = (True, True, True, True)  # see Framebuffer.use and clear
+        self._flags = NOTHING
+        self.cull_face = "back"
+        self.front_face = "ccw"
+        self._depth_func = "<"
+        self.info = {"GL_RENDERER": "pipeline emulator (CPU, Numba)", "GL_VENDOR": "pipeline",
+                     "GL_VERSION": "3.3 emulated"}
+        self.version_code = 330
+
+    # -- state
+    def enable(self, flags):
+        self._flags |= flags
+
+    def disable(self, flags):
+        self._flags &= ~flags
+
+    def enable_only(self, flags):
+        self._flags = flags
+
+    @property
+    def depth_func(self):
+        return self._depth_func
+
+    @depth_func.setter
+    def depth_func(self, value):
+        if value not in depth_test.FUNCTIONS:
+            raise Error(f"depth_func must be one of {', '.join(depth_test.FUNCTIONS)}, not {value!r}")
+        self._depth_func = value
+
+    @property
+    def viewport(self):
+        return self.fbo.viewport if self.fbo is not None else None
+
+    @viewport.setter
+    def viewport(self, value):
+        if self.fbo is None:
+            raise Error("viewport: no framebuffer is bound (call fbo.use())")
+        value = tuple(int(v) for v in value)
+        self.fbo.viewport = (0, 0, *value) if len(value) == 2 else value
+
+    # -- objects
+    def buffer(self, data=None, *, reserve=0, dynamic=False):
+        return Buffer(self, data, reserve, dynamic)
+
+    def program(self, *, vertex_shader, fragment_shader, geometry_shader=None, tess_control_shader=None,
+                tess_evaluation_shader=None, varyings=(), fragment_outputs=None, attributes=None):
+        if geometry_shader or tess_control_shader or tess_evaluation_shader:
+            raise Error("program: only vertex and fragment shaders are supported")
+        return Program(self, vertex_shader, fragment_shader)
+
+    def vertex_array(self, *args, **kwargs):
+        """vertex_array(program, content, index_buffer=None, index_element_size=4, *, mode=None), or
+        moderngl's short form vertex_array(program, buffer, *attribute_names, index_buffer=None, ...)."""
+        if len(args) > 2 and isinstance(args[1], Buffer):
+            return self.simple_vertex_array(*args, **kwargs)
+        return self._vertex_array(*args, **kwargs)
+
+    def _vertex_array(self, program, content, index_buffer=None, index_element_size=4, *, skip_errors=False,
+                      mode=None):
+        return VertexArray(self, program, content, index_buffer, index_element_size, mode)
+
+    def simple_vertex_array(self, program, buffer, *attributes, index_buffer=None, index_element_size=4,
+                            mode=None):
+        content = [(buffer, detect_format(program, attributes), *attributes)]
+        return VertexArray(self, program, content, index_buffer, index_element_size, mode)
+
+    def renderbuffer(self, size, components=4, *, samples=0, dtype="f1"):
+        return Renderbuffer(self, size, components, samples, dtype)
+
+    def depth_renderbuffer(self, size, *, samples=0):
+        return Renderbuffer(self, size, samples=samples, depth=True)
+
+    def framebuffer(self, color_attachments=(), depth_attachment=None):
+        return Framebuffer(self, color_attachments, depth_attachment)
+
+    def simple_framebuffer(self, size, components=4, *, samples=0, dtype="f1"):
+        return Framebuffer(self, [self.renderbuffer(size, components, samples=samples, dtype=dtype)],
+                           self.depth_renderbuffer(size, samples=samples))
+
+    def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, *, viewport=None, color=None):
+        self.fbo.clear(red, green, blue, alpha, depth, viewport=viewport, color=color)
+
+    def finish(self):
+        pass
+
+    def release(self):
+        pass
+
+    # -- drawing
+    def _draw(self, vao, mode, vertices, first, instances):
+        fbo = self.fbo
+        if fbo is None:
+            raise Error("render: no framebuffer is bound (call fbo.use())")
+        if vertices == 0 or instances == 0 or not fbo.color_attachments:
+            return
+        if self._flags & RASTERIZER_DISCARD:
+            return
+        if self.cull_face not in _CULL_FACES:
+            raise Error(f"cull_face must be 'back', 'front' or 'front_and_back', not {self.cull_face!r}")
+        if self.front_face not in ("ccw", "cw"):
+            raise Error(f"front_face must be 'ccw' or 'cw', not {self.front_face!r}")
+        has_depth = fbo.depth_attachment is not None
+        state = PipelineState(
+            viewport=tuple(fbo.viewport),
+            cull_mode=_CULL_FACES[self.cull_face] if self._flags & CULL_FACE else culling.CULL_NONE,
+            front_is_ccw=self.front_face == "ccw",
+            depth_test=bool(self._flags & DEPTH_TEST) and has_depth,
+            depth_function=depth_test.FUNCTIONS[self._depth_func],
+            depth_write=bool(fbo.depth_mask),
+            color_write_mask=output_merge.write_mask(self._active_color_mask))
+        depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
+        program = vao.program
+        try:
+            arguments = (program._kernels, vao._plan(mode, vertices, first, instances), program._uniform_arrays,
+                         fbo.color_attachments[0].packed, depth, state)
+            if self.stage_times is None:
+                draw_triangles(*arguments)
+            else:
+                draw_triangles_timed(*arguments, self.stage_times)
+        except DrawError as error:
+            raise Error(f"render: {error}") from None
+
+
+def create_context(debug=False, stage_timing=False):
+    """A new emulator context. debug=True runs shaders and stage loops as plain Python (slow, steppable);
+    stage_timing=True compiles the stage-timing variants of the loops and sums each stage's time in
+    ctx.stage_times (pipeline.draw.STAGES; the draws are slower)."""
+    return Context(debug=debug, stage_timing=stage_timing)
+
+
+# moderngl 5.9+ has the constants on the context too: ctx.TRIANGLES, ctx.DEPTH_TEST
+for _name in constants.FLAGS + constants.MODES:
+    setattr(Context, _name, getattr(constants, _name))

@@ -1,0 +1,110 @@
+"""moderngl.Program with its Uniform and Attribute members: a linked, compiled pair of Python shaders."""
+import numpy as np
+
+from ..compiler.kernel_module import compile_program
+from ..compiler.link import link
+from ..kernels import fragment_loop
+from .errors import Error, as_bytes
+
+
+class _Member:
+    """A named variable of a program, as moderngl's Uniform and Attribute describe it."""
+
+    def __init__(self, name, variable):
+        self.name = name
+        self._variable = variable
+
+    @property
+    def dimension(self):
+        return self._variable.size
+
+
+class Uniform(_Member):
+    """A uniform of a program: write(bytes) takes the raw std layout (mat4: 16 float32, column-major)."""
+
+    def __init__(self, name, variable, storage):
+        super().__init__(name, variable)
+        self._storage = storage
+
+    @property
+    def array_length(self):
+        return 1
+
+    @property
+    def gl_type(self):
+        return self._variable.type
+
+    def write(self, data):
+        data = as_bytes(data)
+        if len(data) != self._storage.nbytes:
+            raise Error(f"uniform {self.name!r} ({self._variable.type}) takes {self._storage.nbytes} bytes, "
+                        f"got {len(data)}")
+        self._storage[:] = np.frombuffer(data, self._storage.dtype)
+
+    def read(self):
+        return self._storage.tobytes()
+
+    @property
+    def value(self):
+        values = tuple(v.item() for v in self._storage)
+        if self._variable.type == "bool":
+            return bool(values[0])
+        return values[0] if len(values) == 1 else values
+
+    @value.setter
+    def value(self, value):
+        values = np.ravel(np.asarray(value, dtype=np.float64))
+        if len(values) != len(self._storage):
+            raise Error(f"uniform {self.name!r} ({self._variable.type}) takes {len(self._storage)} values, "
+                        f"got {len(values)}")
+        if not np.issubdtype(self._storage.dtype, np.floating) and not np.all(values == np.round(values)):
+            raise Error(f"uniform {self.name!r} is {self._variable.type}: got non-integer values")
+        self._storage[:] = values
+
+
+class Attribute(_Member):
+    def __init__(self, name, variable, location):
+        super().__init__(name, variable)
+        self.location = location
+        self.shape = "i" if variable.is_integer else "f"   # moderngl's letter for the attribute's scalars
+
+
+class Program:
+    def __init__(self, ctx, vertex_shader, fragment_shader):
+        self.ctx = ctx
+        linked = link(vertex_shader, fragment_shader)
+        # the drawing loops, and with ctx.stage_times the loop variants that time the fused stages
+        variants = fragment_loop.STAGES if ctx.stage_times is not None else (fragment_loop.DRAW,)
+        self._kernels = {variant: compile_program(linked, debug=ctx.debug, variant=variant) for variant in variants}
+        self._linked = linked
+        self._uniform_storage = {name: np.zeros(v.size, np.int32 if v.is_integer else np.float32)
+                                 for name, v in linked.uniforms.items()}
+        # what the stage loops take: each shader's uniform arrays, in its order (kernels.interface)
+        self._uniform_arrays = tuple(tuple(self._uniform_storage[v.name] for v in shader.uniforms)
+                                     for shader in (linked.vertex, linked.fragment))
+        self._members = {name: Uniform(name, v, self._uniform_storage[name]) for name, v in linked.uniforms.items()}
+        self._attributes = {v.name: v for v in linked.vertex.attributes}
+        for location, v in enumerate(linked.vertex.attributes):
+            self._members[v.name] = Attribute(v.name, v, location)
+
+    def __getitem__(self, name):
+        try:
+            return self._members[name]
+        except KeyError:
+            raise KeyError(f"program has no uniform or attribute {name!r} "
+                           f"(it has: {', '.join(self._members) or 'none'})") from None
+
+    def __setitem__(self, name, value):
+        self[name].value = value
+
+    def __contains__(self, name):
+        return name in self._members
+
+    def __iter__(self):
+        return iter(self._members)
+
+    def get(self, name, default):
+        return self._members.get(name, default)
+
+    def release(self):
+        pass

@@ -1,0 +1,108 @@
+"""moderngl.VertexArray: a program with the buffers that feed its attributes; render() draws."""
+from dataclasses import dataclass
+
+from ..draw import DrawPlan, vertex_sequence
+from ..geometry import primitive_assembly
+from ..geometry.vertex_fetch import BufferFormat, Field, FormatError, parse_format
+from .buffer import Buffer
+from .constants import TRIANGLES
+from .errors import Error
+from .program import Attribute, Program
+
+
+@dataclass
+class _Binding:
+    buffer: Buffer
+    format: BufferFormat
+    field: Field
+
+
+class VertexArray:
+    def __init__(self, ctx, program, content, index_buffer=None, index_element_size=4, mode=None):
+        if not isinstance(program, Program):
+            raise Error(f"vertex_array: expected a Program, got {type(program).__name__}")
+        if index_element_size not in (1, 2, 4):
+            raise Error(f"vertex_array: index_element_size must be 1, 2 or 4, not {index_element_size}")
+        if index_buffer is not None and not isinstance(index_buffer, Buffer):
+            raise Error(f"vertex_array: index_buffer must be a Buffer, not {type(index_buffer).__name__}")
+        self.ctx = ctx
+        self.program = program
+        self.index_buffer = index_buffer
+        self.index_element_size = index_element_size
+        self.mode = TRIANGLES if mode is None else mode
+        self.instances = 1
+        self._cached_plan = None
+        self._bindings = {}
+        for entry in content:
+            if len(entry) < 3:
+                raise Error(f"vertex_array: content entry {entry!r} needs (buffer, format, attribute names...)")
+            buffer, format_text, *names = entry
+            if not isinstance(buffer, Buffer):
+                raise Error(f"vertex_array: {type(buffer).__name__} is not a Buffer")
+            try:
+                fmt = parse_format(format_text)
+            except FormatError as error:
+                raise Error(str(error)) from None
+            if len(fmt.fields) != len(names):
+                raise Error(f"vertex_array: format {format_text!r} describes {len(fmt.fields)} attributes "
+                            f"but {len(names)} names were given ({', '.join(names)})")
+            if buffer.size % fmt.stride:
+                raise Error(f"vertex_array: buffer of {buffer.size} bytes is not a whole number of "
+                            f"{fmt.stride}-byte elements of format {format_text!r}")
+            for name, field in zip(names, fmt.fields):
+                if name not in program._attributes:
+                    raise Error(f"vertex_array: the program has no attribute {name!r} "
+                                f"(its attributes: {', '.join(program._attributes) or 'none'})")
+                if name in self._bindings:
+                    raise Error(f"vertex_array: attribute {name!r} is bound twice")
+                self._bindings[name] = _Binding(buffer, fmt, field)
+        # every buffer the draw reads, once each: a change to any of them invalidates the kept plan
+        self._buffers = list({id(b.buffer): b.buffer for b in self._bindings.values()}.values())
+        if index_buffer is not None:
+            self._buffers.append(index_buffer)
+        missing = [name for name in program._attributes if name not in self._bindings]
+        if missing:
+            raise Error(f"vertex_array: no buffer provides the attribute(s) {', '.join(map(repr, missing))} "
+                        "that the vertex shader reads")
+
+    @property
+    def vertices(self):
+        if self.index_buffer is not None:
+            return self.index_buffer.size // self.index_element_size
+        counts = [b.buffer.size // b.format.stride for b in self._bindings.values() if b.format.divisor == 0]
+        return min(counts) if counts else 0
+
+    def _plan(self, mode, vertices, first, instances):
+        """The draw's plan (draw.DrawPlan), kept while the buffers and the arguments stay the same."""
+        key = (mode, vertices, first, instances, tuple((b.version, b.size) for b in self._buffers))
+        if self._cached_plan is None or self._cached_plan[0] != key:
+            index_data = self.index_buffer.data if self.index_buffer is not None else None
+            sequence = vertex_sequence(index_data, self.index_element_size, first, vertices)
+            plan = DrawPlan(self.program._linked, self._bindings, sequence, mode, instances,
+                            index_data is not None, self.index_element_size)
+            self._cached_plan = (key, plan)
+        return self._cached_plan[1]
+
+    def render(self, mode=None, vertices=-1, *, first=0, instances=-1):
+        mode = self.mode if mode is None else mode
+        vertices = self.vertices if vertices < 0 else vertices
+        instances = self.instances if instances < 0 else instances
+        if mode not in primitive_assembly.TRIANGLE_MODES:
+            raise Error(f"render: mode {mode} is not supported yet (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)")
+        if first < 0:
+            raise Error(f"render: first must not be negative ({first})")
+        self.ctx._draw(self, mode, vertices, first, instances)
+
+    def release(self):
+        pass
+
+
+def detect_format(program, names):
+    """The tightly packed format of the named attributes, as moderngl.detect_format: vec3 -> '3f', int -> 'i'."""
+    parts = []
+    for name in names:
+        attribute = program[name]
+        if not isinstance(attribute, Attribute):
+            raise Error(f"vertex_array: {name!r} is a uniform, not an attribute")
+        parts.append(f"{attribute.dimension if attribute.dimension > 1 else ''}{attribute.shape}")
+    return " ".join(parts)

@@ -1,0 +1,145 @@
+"""A shader's interface, read from its signature: positional parameters are inputs (vertex attributes, or
+varyings for a fragment shader, or the stage's built-ins), keyword-only parameters are uniforms, and a
+vertex shader's return annotation names its varyings, e.g. `-> {"v_color": vec3, "v_id": flat(vec2)}`; it
+returns (gl_Position, *varyings) in that order. A fragment shader returns the colour (vec4)."""
+import ast
+import inspect
+import textwrap
+import types
+from dataclasses import dataclass, field
+
+from ..shading import types as shading_types
+from ..shading.qualifiers import Qualified
+from .errors import ShaderCompileError
+
+# The built-in inputs each stage may take as parameters, with their GLSL types (GLSL 3.30 section 7.1).
+BUILTIN_INPUTS = {
+    "vertex": {"gl_VertexID": "int", "gl_InstanceID": "int"},
+    "fragment": {"gl_FragCoord": "vec4", "gl_FrontFacing": "bool"},
+}
+_PYTHON_TYPES = {float: "float", int: "int", bool: "bool"}
+
+# Calls a straight-line fragment shader may make: cheap arithmetic, the same work in every SIMD lane.
+_CHEAP_CALLS = {"vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "float", "dot", "cross", "mix", "clamp", "min",
+                "max", "abs", "floor", "ceil", "fract", "step", "sign", "mod"}
+
+
+@dataclass
+class Variable:
+    name: str
+    type: str                 # GLSL type name: "float", "vec3", "mat4", "int", "bool"
+    interpolation: str = "smooth"
+
+    @property
+    def size(self):
+        return shading_types.size(self.type)
+
+    @property
+    def is_integer(self):
+        return shading_types.is_integer(self.type)
+
+
+@dataclass
+class ShaderInterface:
+    function: types.FunctionType
+    kind: str                                           # "vertex" or "fragment"
+    inputs: list = field(default_factory=list)          # Variables, in parameter order (incl. built-ins)
+    uniforms: list = field(default_factory=list)        # Variables
+    outputs: list = field(default_factory=list)         # vertex: the varyings after gl_Position
+
+    @property
+    def builtins(self):
+        return BUILTIN_INPUTS[self.kind]
+
+    @property
+    def attributes(self):
+        """The inputs that are not built-ins: vertex attributes, or a fragment shader's varyings."""
+        return [v for v in self.inputs if v.name not in self.builtins]
+
+    @property
+    def straight_line(self):
+        """No branches, loops, discard, helper calls or transcendental built-ins: cheap, uniform arithmetic
+        that LLVM vectorizes when the shader runs over a whole span (see kernels.fragment_loop)."""
+        for node in ast.walk(source_tree(self.function).body[0]):
+            if isinstance(node, (ast.If, ast.IfExp, ast.For, ast.While, ast.BoolOp)):
+                return False
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id not in _CHEAP_CALLS:
+                return False
+        return True
+
+    @property
+    def location(self):
+        code = self.function.__code__
+        return f"{code.co_filename}:{code.co_firstlineno}"
+
+
+def source_tree(function):
+    """The function's definition as an AST, with the line numbers of its file and no decorators."""
+    try:
+        lines, first_line = inspect.getsourcelines(function)
+    except (OSError, TypeError) as error:
+        raise ShaderCompileError(f"cannot read the source of {function.__qualname__}: {error} "
+                                 "(shaders must be defined in a .py file)") from None
+    tree = ast.parse(textwrap.dedent("".join(lines)))
+    ast.increment_lineno(tree, first_line - 1)
+    definition = tree.body[0]
+    if not isinstance(definition, ast.FunctionDef):
+        raise ShaderCompileError(f"{function.__qualname__} is not a plain function definition")
+    definition.decorator_list = []
+    return tree
+
+
+def _type_name(annotation, where):
+    if isinstance(annotation, Qualified):
+        raise ShaderCompileError(f"{where}: an interpolation qualifier belongs on the vertex shader's outputs")
+    if annotation in _PYTHON_TYPES:
+        return _PYTHON_TYPES[annotation]
+    for name, glsl_type in shading_types.TYPES.items():
+        if annotation is glsl_type:
+            return name
+    raise ShaderCompileError(f"{where}: {annotation!r} is not a shader type "
+                             f"(use float, int, bool, {', '.join(n for n in shading_types.TYPES if n != 'float')})")
+
+
+def describe(function, kind):
+    """The interface of a vertex or fragment shader function."""
+    if not isinstance(function, types.FunctionType):
+        raise ShaderCompileError(f"the {kind} shader must be a Python function, not {type(function).__name__}"
+                                 " (GLSL source goes to a moderngl context; see pipeline.tools.scene.program_pair)")
+    interface = ShaderInterface(function, kind)
+    where = f"{kind} shader {function.__qualname__} ({interface.location})"
+    try:
+        annotations = inspect.get_annotations(function, eval_str=True)
+    except Exception as error:
+        raise ShaderCompileError(f"{where}: cannot evaluate its annotations: {error}") from None
+    for parameter in inspect.signature(function).parameters.values():
+        if parameter.kind in (parameter.VAR_POSITIONAL, parameter.VAR_KEYWORD):
+            raise ShaderCompileError(f"{where}: *args and **kwargs are not allowed in a shader")
+        if parameter.name in interface.builtins:
+            if parameter.kind == parameter.KEYWORD_ONLY:
+                raise ShaderCompileError(f"{where}: the built-in {parameter.name} is an input, not a uniform")
+            interface.inputs.append(Variable(parameter.name, interface.builtins[parameter.name]))
+            continue
+        if parameter.name not in annotations:
+            raise ShaderCompileError(f"{where}: parameter {parameter.name!r} needs a type annotation")
+        variable = Variable(parameter.name, _type_name(annotations[parameter.name], f"{where}, {parameter.name}"))
+        if parameter.kind == parameter.KEYWORD_ONLY:
+            interface.uniforms.append(variable)
+        else:
+            interface.inputs.append(variable)
+    if kind == "vertex":
+        returned = annotations.get("return", {})
+        if not isinstance(returned, dict):
+            raise ShaderCompileError(f"{where}: annotate the varyings as a dict, e.g. -> {{'v_color': vec3}}")
+        for name, annotation in returned.items():
+            if name == "gl_Position":
+                continue
+            interpolation = "smooth"
+            if isinstance(annotation, Qualified):
+                annotation, interpolation = annotation.type, annotation.interpolation
+            type_name = _type_name(annotation, f"{where}, output {name}")
+            if shading_types.is_integer(type_name) or type_name.startswith("mat"):
+                raise ShaderCompileError(f"{where}: varying {name!r} of type {type_name} is not supported "
+                                         "(float and vecN varyings only)")
+            interface.outputs.append(Variable(name, type_name, interpolation))
+    return interface

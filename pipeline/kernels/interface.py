@@ -1,0 +1,115 @@
+"""The stage loops' argument lists, declared once. From each declaration come the loop's parameter list
+(in the generated source), its Numba signature (compiled when the program is made, so shader errors are
+reported at link time, as GL does, and a warm start loads the cached build), and the Python function that
+calls it (generated too, so the call can never drift from the loop).
+
+Names: every identifier the generated code derives from a shader's interface (its attributes, uniforms,
+inputs) is `user_<kind><index>` and carries no name of the user's; no template identifier starts with
+`user_` (checked by `check_template`). So a uniform called `t`, `width` or `color` cannot meet a loop
+variable of that name."""
+import re
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+USER_PREFIX = "user_"
+
+
+def user_name(kind, index):
+    """The generated code's name for the index-th shader variable of a kind (attribute, uniform, input...)."""
+    return f"{USER_PREFIX}{kind}{index}"
+
+
+def check_template(source):
+    """A stage-loop template may not use the names reserved for shader variables."""
+    reserved = sorted(set(re.findall(rf"\b{USER_PREFIX}\w*", source)))
+    assert not reserved, f"a stage-loop template uses the reserved names {reserved}"
+    return source
+
+
+def array(dtype, ndim=1):
+    return numba.types.Array(numba.from_dtype(np.dtype(dtype)), ndim, "C")
+
+
+def storage_array(variable):
+    """A shader variable's storage: its components, flat, int32 for int and bool, float32 otherwise."""
+    return array(np.int32 if variable.is_integer else np.float32)
+
+
+INT, BOOL, MASK = numba.types.int64, numba.types.boolean, numba.types.uint32
+
+
+@dataclass(frozen=True)
+class Parameter:
+    name: str        # in the generated loop
+    type: object     # its Numba type
+    source: str      # the expression the generated caller passes, over the caller's own parameters
+
+
+class KernelInterface:
+    """One stage loop's parameters, in order, and what is generated from them."""
+
+    def __init__(self, name, caller_parameters, parameters):
+        self.name = name
+        self.caller_parameters = caller_parameters
+        self.parameters = parameters
+
+    @property
+    def parameter_list(self):
+        return ", ".join(p.name for p in self.parameters)
+
+    @property
+    def signature(self):
+        return tuple(p.type for p in self.parameters)
+
+    def caller(self):
+        """`call(kernel, <caller parameters>)`: calls the loop with every argument from its source."""
+        source = (f"def call_{self.name}(kernel, {', '.join(self.caller_parameters)}):\n"
+                  f"    return kernel({', '.join(p.source for p in self.parameters)})\n")
+        namespace = {}
+        exec(compile(source, f"<caller of {self.name}>", "exec"), namespace)
+        return namespace[f"call_{self.name}"]
+
+
+def vertex_kernel(program):
+    """run_vertex_shader: shades every (instance, vertex) slot of a batch (see vertex_loop)."""
+    shader = program.vertex
+    parameters = [Parameter("n_slots", INT, "batch.n_slots"),
+                  Parameter("n_per_instance", INT, "batch.n_per_instance"),
+                  Parameter("first_instance", INT, "batch.first_instance"),
+                  Parameter("vertex_ids", array(np.int32), "batch.vertex_ids")]
+    for i, variable in enumerate(shader.attributes):  # the attribute's rows, and its divisor (0: per vertex)
+        parameters += [Parameter(user_name("attribute", i), storage_array(variable), f"attributes[{i}][0]"),
+                       Parameter(user_name("divisor", i), INT, f"attributes[{i}][1]")]
+    parameters += [Parameter(user_name("uniform", i), storage_array(v), f"uniforms[{i}]")
+                   for i, v in enumerate(shader.uniforms)]
+    parameters += [Parameter("scale", array(np.float32), "scale"),
+                   Parameter("translate", array(np.float32), "translate"),
+                   Parameter("out_positions", array(np.float32), "out.positions"),
+                   Parameter("out_varyings", array(np.float32), "out.varyings"),
+                   Parameter("out_window", array(np.float32, 2), "out.window"),
+                   Parameter("out_codes", array(np.int32), "out.codes")]
+    return KernelInterface("run_vertex_shader", ["batch", "attributes", "uniforms", "scale", "translate", "out"],
+                           parameters)
+
+
+def fragment_kernel(program):
+    """run_fragment_stage: rasterizes the triangles and runs the fragment stage (see fragment_loop)."""
+    parameters = [Parameter("triangles", array(np.int32, 2), "triangles"),
+                  Parameter("through_pipeline", array(np.bool_), "through_pipeline"),
+                  Parameter("window", array(np.float32, 2), "window"),
+                  Parameter("varyings", array(np.float32, 2), "varyings")]
+    parameters += [Parameter(user_name("uniform", i), storage_array(v), f"uniforms[{i}]")
+                   for i, v in enumerate(program.fragment.uniforms)]
+    parameters += [Parameter("color", array(np.uint32, 2), "color"),
+                   Parameter("depth", array(np.uint32, 2), "depth"),
+                   Parameter("color_mask", MASK, "state.color_write_mask"),
+                   Parameter("cull_mode", INT, "state.cull_mode"),
+                   Parameter("front_is_ccw", BOOL, "state.front_is_ccw"),
+                   Parameter("depth_test", BOOL, "state.depth_test"),
+                   Parameter("depth_function", INT, "state.depth_function"),
+                   Parameter("depth_write", BOOL, "state.depth_write"),
+                   Parameter("n_threads", INT, "n_threads")]
+    return KernelInterface("run_fragment_stage", ["triangles", "through_pipeline", "window", "varyings", "uniforms",
+                                                  "color", "depth", "state", "n_threads"], parameters)

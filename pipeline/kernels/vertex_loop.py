@@ -1,0 +1,61 @@
+"""The vertex stage's loop, one per program: the vertex shader over every (instance, vertex) slot of a
+batch, reading attributes from flat float32/int32 arrays and writing clip positions (S, 4) and varyings
+(S, K) as flat float32 arrays, with each vertex's outcode (geometry.clipping.outcode) and window coordinates
+(geometry.viewport.window_of_shaded_vertex), as llvmpipe's draw JIT does. Generated source; its parameters
+are declared in kernels.interface."""
+from .interface import check_template, user_name
+
+LOOP = check_template('''
+@kernel
+def run_vertex_shader({parameters}):
+{uniform_loads}
+    width = {varying_width}
+    outside = 0
+    for s in range(n_slots):
+        gl_InstanceID = np.int32(first_instance + s // n_per_instance)
+        gl_VertexID = vertex_ids[s % n_per_instance]
+{attribute_loads}
+        {results} = vertex_shader({shader_arguments})
+{varying_stores}
+        store_vec4(out_positions, s * 4, p)
+        code = outcode(p.x, p.y, p.z, p.w)
+        out_codes[s] = code
+        outside |= code
+        window_of_shaded_vertex(out_window, s, p.x, p.y, p.z, p.w, scale, translate)
+    return outside != 0
+''')
+
+
+def load_expression(variable, array, index):
+    """Source that reads one shader input of the variable's type from a flat array (bools are int32)."""
+    return f"load_{variable.type}({array}, {index})" if variable.type != "bool" else f"{array}[{index}] != 0"
+
+
+def uniform_loads(shader, indent):
+    """Each uniform's value, loaded once before the loop: user_uniform_value<i>."""
+    return "\n".join(f"{indent}{user_name('uniform_value', i)} = {load_expression(v, user_name('uniform', i), 0)}"
+                     for i, v in enumerate(shader.uniforms)) or f"{indent}pass"
+
+
+def generate(program, interface):
+    shader = program.vertex
+    attribute_index = {v.name: i for i, v in enumerate(shader.attributes)}
+    arguments, loads = [], []
+    for v in shader.inputs:
+        if v.name in attribute_index:
+            i = attribute_index[v.name]
+            divisor = user_name("divisor", i)
+            loads += [f"        row = gl_VertexID if {divisor} == 0 else gl_InstanceID // {divisor}",
+                      f"        {user_name('input', i)} = "
+                      f"{load_expression(v, user_name('attribute', i), f'row * {v.size}')}"]
+            arguments.append(user_name("input", i))
+        else:
+            arguments.append(v.name)  # gl_VertexID, gl_InstanceID: the loop's own variables
+    arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
+    results = ["p"] + [user_name("varying", i) for i in range(len(program.varyings))]
+    stores = [f"        store_{v.type}(out_varyings, s * width + {offset}, {user_name('varying', i)})"
+              for i, (v, offset) in enumerate(zip(program.varyings, program.varying_offsets.values()))]
+    return LOOP.format(parameters=interface.parameter_list, uniform_loads=uniform_loads(shader, "    "),
+                       varying_width=program.varying_width, attribute_loads="\n".join(loads) or "        pass",
+                       results=", ".join(results) if len(results) > 1 else "p",
+                       shader_arguments=", ".join(arguments), varying_stores="\n".join(stores) or "        pass")

@@ -1,0 +1,15 @@
+"""The shader dialect's implementation; shaders import its public face, pipeline.glsl.
+
+types          the value types vec2-4 / mat2-4 in plain Python, float32, and the type facts
+               (TYPES, size, is_integer)
+numba_types    the same types in Numba: typing, data models, boxing, constructors, swizzles,
+               indexing and operators lowered to LLVM IR
+componentwise  one plain-Python float32 function as a built-in of both modes, mapped over vectors
+llvmpipe_math  llvmpipe's float32 arithmetic, ported: primitives, fused multiply-add, DAZ, and the
+               exp2 / log2 / pow / sin / cos / asin / atan polynomials
+scalar         the scalar built-ins (radians ... smoothstep, sqrt, the transcendentals, fma)
+geometric      dot, length, distance, normalize, cross, faceforward, reflect, refract
+matrices       transpose, determinant, inverse, matrixCompMult
+qualifiers     flat / smooth / noperspective and discard
+storage        kernel plumbing, not dialect: load_* / store_* of values in flat arrays
+"""

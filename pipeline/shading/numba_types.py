@@ -1,0 +1,415 @@
+"""The dialect's value types in Numba nopython mode: vec2-4 / mat2-4 are structs of float32 (kept
+in registers); typing, data models, boxing, constructors, swizzles, indexing and operators are
+lowered straight to LLVM IR in the same operation order as the Python classes of
+pipeline.shading.types (so the two modes agree bit for bit)."""
+import operator
+
+from llvmlite import ir
+from numba.core import cgutils, types
+from numba.core.errors import TypingError
+from numba.core.imputils import lower_builtin, lower_getattr_generic
+from numba.core.typing.templates import (AbstractTemplate, AttributeTemplate, infer_getattr, infer_global,
+                                         signature)
+from numba.extending import NativeValue, box, models, register_model, typeof_impl, unbox
+
+from .types import _MATS, _VECS, _Value, _ctor_plan, _swizzle, mat2, mat3, mat4, vec2, vec3, vec4
+
+# ---------------------------------------------------------------------------
+# Numba types
+# ---------------------------------------------------------------------------
+
+
+class VecType(types.Type):
+    def __init__(self, n):
+        self.n = n
+        self.size = n
+        self.pycls = _VECS[n]
+        super().__init__(name=f"vec{n}")
+
+
+class MatType(types.Type):
+    def __init__(self, n):
+        self.n = n
+        self.dim = n
+        self.size = n * n
+        self.pycls = _MATS[n]
+        super().__init__(name=f"mat{n}")
+
+
+class _F32Struct(models.StructModel):
+    def __init__(self, dmm, fe_type):
+        members = [(f"c{i}", types.float32) for i in range(fe_type.size)]
+        super().__init__(dmm, fe_type, members)
+
+
+register_model(VecType)(_F32Struct)
+register_model(MatType)(_F32Struct)
+
+VEC_T = {n: VecType(n) for n in (2, 3, 4)}
+MAT_T = {n: MatType(n) for n in (2, 3, 4)}
+for _n in (2, 3, 4):
+    _VECS[_n]._nbtype = VEC_T[_n]
+    _MATS[_n]._nbtype = MAT_T[_n]
+
+
+@typeof_impl.register(_Value)
+def _typeof_value(val, c):
+    return type(val)._nbtype
+
+
+def _is_val(t):
+    return isinstance(t, (VecType, MatType))
+
+
+def _is_num(t):
+    return isinstance(t, (types.Number, types.Boolean))
+
+
+def _tname(t):
+    if isinstance(t, (VecType, MatType)):
+        return t.name
+    if isinstance(t, types.Float):
+        return "float" if t == types.float32 else str(t)
+    return str(t)
+
+
+# --- boxing / unboxing (so tests and uniforms can pass values in and out) ---
+
+def _make_unbox(nbt):
+    @unbox(type(nbt))
+    def _unbox(typ, obj, c):
+        tupty = types.UniTuple(types.float32, typ.size)
+        tobj = c.pyapi.object_getattr_string(obj, "_c")
+        native = c.unbox(tupty, tobj)
+        c.pyapi.decref(tobj)
+        arr = native.value
+        val = _pack(c.context, c.builder, typ,
+                    [c.builder.extract_value(arr, i) for i in range(typ.size)])
+        return NativeValue(val, is_error=native.is_error)
+
+    @box(type(nbt))
+    def _box(typ, val, c):
+        tupty = types.UniTuple(types.float32, typ.size)
+        tup = c.context.make_tuple(c.builder, tupty,
+                                   [c.builder.extract_value(val, i) for i in range(typ.size)])
+        tobj = c.box(tupty, tup)
+        clsobj = c.pyapi.unserialize(c.pyapi.serialize_object(typ.pycls))
+        res = c.pyapi.call(clsobj, tobj)
+        c.pyapi.decref(tobj)
+        c.pyapi.decref(clsobj)
+        return res
+
+
+_make_unbox(VEC_T[2])
+_make_unbox(MAT_T[2])
+
+# ---------------------------------------------------------------------------
+# Numba lowering helpers
+# ---------------------------------------------------------------------------
+
+
+def _pack(context, builder, ty, comps):
+    v = ir.Constant(context.get_value_type(ty), ir.Undefined)
+    for i, c in enumerate(comps):
+        v = builder.insert_value(v, c, i)
+    return v
+
+
+def _comps(context, builder, ty, val):
+    if _is_val(ty):
+        return [builder.extract_value(val, i) for i in range(ty.size)]
+    return [context.cast(builder, val, ty, types.float32)]
+
+
+_FLT = ir.FloatType()
+
+# --- constructors ---
+
+
+def _nbdesc(t):
+    if isinstance(t, VecType):
+        return ("v", t.n)
+    if isinstance(t, MatType):
+        return ("m", t.size)
+    if _is_num(t):
+        return ("s", 1)
+    return None
+
+
+def _make_ctor_template(pycls, is_mat):
+    n = pycls.dim if is_mat else pycls.size
+    rt = MAT_T[n] if is_mat else VEC_T[n]
+
+    class CtorTemplate(AbstractTemplate):
+        key = pycls
+
+        def generic(self, args, kws):
+            if kws:
+                return None
+            descs = [_nbdesc(a) for a in args]
+            if any(d is None for d in descs):
+                raise TypingError(f"{pycls.glsl_name}({', '.join(map(_tname, args))}): "
+                                  f"unsupported argument type")
+            try:
+                _ctor_plan(pycls.glsl_name, n, is_mat, descs)
+            except TypeError as e:
+                raise TypingError(str(e))
+            return signature(rt, *args)
+
+    infer_global(pycls, types.Function(CtorTemplate))
+
+    @lower_builtin(pycls, types.VarArg(types.Any))
+    def _lower_ctor(context, builder, sig, args):
+        descs = [_nbdesc(a) for a in sig.args]
+        plan = _ctor_plan(pycls.glsl_name, n, is_mat, descs)
+        if plan == "broadcast":
+            s = _comps(context, builder, sig.args[0], args[0])[0]
+            return _pack(context, builder, rt, [s] * n)
+        if plan == "diag":
+            s = _comps(context, builder, sig.args[0], args[0])[0]
+            z = ir.Constant(_FLT, 0.0)
+            return _pack(context, builder, rt,
+                         [s if i == j else z for j in range(n) for i in range(n)])
+        if plan == "resize":
+            src = _comps(context, builder, sig.args[0], args[0])
+            k = sig.args[0].n
+            one, z = ir.Constant(_FLT, 1.0), ir.Constant(_FLT, 0.0)
+            out = []
+            for j in range(n):
+                for i in range(n):
+                    out.append(src[j * k + i] if (i < k and j < k) else (one if i == j else z))
+            return _pack(context, builder, rt, out)
+        comps = []
+        for t, a in zip(sig.args, args):
+            comps.extend(_comps(context, builder, t, a))
+        return _pack(context, builder, rt, comps[:rt.size])
+
+
+for _cls in (vec2, vec3, vec4):
+    _make_ctor_template(_cls, False)
+for _cls in (mat2, mat3, mat4):
+    _make_ctor_template(_cls, True)
+
+# --- swizzles: one generic attribute resolver ---
+
+
+@infer_getattr
+class _VecAttrs(AttributeTemplate):
+    key = VecType
+
+    def generic_resolve(self, typ, attr):
+        idx = _swizzle(attr, typ.n)
+        if idx is None:
+            return None
+        return types.float32 if len(idx) == 1 else VEC_T[len(idx)]
+
+
+@lower_getattr_generic(VecType)
+def _lower_swizzle(context, builder, typ, val, attr):
+    idx = _swizzle(attr, typ.n)
+    if len(idx) == 1:
+        return builder.extract_value(val, idx[0])
+    return _pack(context, builder, VEC_T[len(idx)], [builder.extract_value(val, i) for i in idx])
+
+# --- indexing ---
+
+
+@infer_global(operator.getitem)
+class _GetItem(AbstractTemplate):
+    key = operator.getitem
+
+    def generic(self, args, kws):
+        if len(args) != 2:
+            return None
+        a, i = args
+        if not _is_val(a):
+            return None
+        if not isinstance(i, types.Integer):
+            raise TypingError(f"{a.name}[{i}]: index must be an integer")
+        rt = types.float32 if isinstance(a, VecType) else VEC_T[a.n]
+        return signature(rt, a, i)
+
+
+def _dyn_index(context, builder, elems, elty, idx, idxty):
+    """elems[idx] for a dynamic integer index via a stack array (SROA'd away)."""
+    n = len(elems)
+    arrty = ir.ArrayType(elty, n)
+    arr = ir.Constant(arrty, ir.Undefined)
+    for k, e in enumerate(elems):
+        arr = builder.insert_value(arr, e, k)
+    slot = cgutils.alloca_once(builder, arrty)
+    builder.store(arr, slot)
+    idx = context.cast(builder, idx, idxty, types.intp)
+    ptr = builder.gep(slot, [ir.Constant(ir.IntType(32), 0), idx])
+    return builder.load(ptr)
+
+
+@lower_builtin(operator.getitem, VecType, types.Integer)
+def _lower_vec_getitem(context, builder, sig, args):
+    vt, it = sig.args
+    elems = [builder.extract_value(args[0], k) for k in range(vt.n)]
+    if isinstance(args[1], ir.Constant):
+        return elems[args[1].constant]
+    return _dyn_index(context, builder, elems, _FLT, args[1], it)
+
+
+@lower_builtin(operator.getitem, MatType, types.Integer)
+def _lower_mat_getitem(context, builder, sig, args):
+    mt, it = sig.args
+    n = mt.n
+    cols = []
+    for j in range(n):
+        cols.append(_pack(context, builder, VEC_T[n],
+                          [builder.extract_value(args[0], j * n + i) for i in range(n)]))
+    if isinstance(args[1], ir.Constant):
+        return cols[args[1].constant]
+    return _dyn_index(context, builder, cols, context.get_value_type(VEC_T[n]), args[1], it)
+
+# --- arithmetic operators ---
+
+
+_OPSYM = {operator.add: "+", operator.sub: "-", operator.mul: "*", operator.truediv: "/",
+          operator.iadd: "+", operator.isub: "-", operator.imul: "*", operator.itruediv: "/"}
+_OPBASE = {operator.iadd: operator.add, operator.isub: operator.sub,
+           operator.imul: operator.mul, operator.itruediv: operator.truediv}
+_IROP = {operator.add: "fadd", operator.sub: "fsub", operator.mul: "fmul",
+         operator.truediv: "fdiv"}
+
+
+def _binop_type(op, a, b):
+    """Result type of a op b, None if not ours; raises TypingError on misuse."""
+    if not (_is_val(a) or _is_val(b)):
+        return None
+    base = _OPBASE.get(op, op)
+    sym = _OPSYM[op]
+    what = f"{_tname(a)} {sym} {_tname(b)}"
+    def same_size(result):
+        if a.n != b.n:
+            raise TypingError(f"{what}: sizes differ")
+        return result
+
+    if type(a) is type(b) and isinstance(a, (VecType, MatType)):
+        return same_size(a)
+    if _is_val(a) and _is_num(b):
+        return a
+    if _is_num(a) and _is_val(b):
+        return b
+    if base is operator.mul:
+        if isinstance(a, MatType) and isinstance(b, VecType):
+            return same_size(b)
+        if isinstance(a, VecType) and isinstance(b, MatType):
+            return same_size(a)
+    raise TypingError(f"{what}: operation not defined")
+
+
+def _emit(builder, irop, x, y):
+    return getattr(builder, irop)(x, y)
+
+
+def _lower_matvec(builder, mc, vc, n):
+    out = []
+    for i in range(n):
+        acc = builder.fmul(mc[i], vc[0])
+        for j in range(1, n):
+            acc = builder.fadd(acc, builder.fmul(mc[j * n + i], vc[j]))
+        out.append(acc)
+    return out
+
+
+def _lower_vecmat(builder, vc, mc, n):
+    out = []
+    for j in range(n):
+        acc = builder.fmul(vc[n - 1], mc[j * n + n - 1])
+        for i in range(n - 2, -1, -1):
+            acc = builder.fadd(acc, builder.fmul(vc[i], mc[j * n + i]))
+        out.append(acc)
+    return out
+
+
+def _make_binop(op):
+    base = _OPBASE.get(op, op)
+    irop = _IROP[base]
+
+    class BinTemplate(AbstractTemplate):
+        key = op
+
+        def generic(self, args, kws):
+            if len(args) != 2 or kws:
+                return None
+            a, b = args
+            rt = _binop_type(op, a, b)
+            if rt is None:
+                return None
+            return signature(rt, a, b)
+
+    infer_global(op)(BinTemplate)
+
+    def lower(context, builder, sig, args):
+        a, b = sig.args
+        rt = sig.return_type
+        if base is operator.mul:
+            if isinstance(a, MatType) and isinstance(b, VecType):
+                return _pack(context, builder, rt, _lower_matvec(
+                    builder, _comps(context, builder, a, args[0]),
+                    _comps(context, builder, b, args[1]), a.n))
+            if isinstance(a, VecType) and isinstance(b, MatType):
+                return _pack(context, builder, rt, _lower_vecmat(
+                    builder, _comps(context, builder, a, args[0]),
+                    _comps(context, builder, b, args[1]), b.n))
+            if isinstance(a, MatType) and isinstance(b, MatType):
+                n = a.n
+                ac = _comps(context, builder, a, args[0])
+                bc = _comps(context, builder, b, args[1])
+                out = []
+                for j in range(n):
+                    out.extend(_lower_matvec(builder, ac, bc[j * n:(j + 1) * n], n))
+                return _pack(context, builder, rt, out)
+        ac = _comps(context, builder, a, args[0])
+        bc = _comps(context, builder, b, args[1])
+        if len(ac) == 1:
+            ac = ac * rt.size
+        if len(bc) == 1:
+            bc = bc * rt.size
+        return _pack(context, builder, rt, [_emit(builder, irop, x, y) for x, y in zip(ac, bc)])
+
+    for ta, tb in ((VecType, VecType), (VecType, types.Number), (types.Number, VecType),
+                   (MatType, MatType), (MatType, types.Number), (types.Number, MatType),
+                   (MatType, VecType), (VecType, MatType),
+                   (VecType, types.Boolean), (types.Boolean, VecType)):
+        lower_builtin(op, ta, tb)(lower)
+
+
+for _op in (operator.add, operator.sub, operator.mul, operator.truediv,
+            operator.iadd, operator.isub, operator.imul, operator.itruediv):
+    _make_binop(_op)
+
+
+def _make_unary(op):
+    class UnTemplate(AbstractTemplate):
+        key = op
+
+        def generic(self, args, kws):
+            if len(args) == 1 and _is_val(args[0]):
+                return signature(args[0], args[0])
+
+    infer_global(op)(UnTemplate)
+
+    def lower(context, builder, sig, args):
+        t = sig.args[0]
+        if op is operator.pos:
+            return args[0]
+        return _pack(context, builder, t,
+                     [builder.fneg(c) for c in _comps(context, builder, t, args[0])])
+
+    lower_builtin(op, VecType)(lower)
+    lower_builtin(op, MatType)(lower)
+
+
+_make_unary(operator.neg)
+_make_unary(operator.pos)
+
+
+def _scalar_arg_check(name, *tys):
+    for t in tys:
+        if not _is_num(t):
+            raise TypingError(f"{name}({', '.join(map(_tname, tys))}): expects float scalars")

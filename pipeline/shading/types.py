@@ -1,0 +1,388 @@
+"""The dialect's value types in plain Python (debug mode): vec2-4 and mat2-4 as small immutable
+``__slots__`` classes of numpy float32 components, with swizzles, constructors and operators that
+round every step to float32 exactly as the compiled code does (pipeline.shading.numba_types makes
+the same classes Numba value types). Also the type facts the rest of the pipeline uses: TYPES,
+size() and is_integer()."""
+import math
+import operator
+
+import numpy as np
+
+float32 = np.float32
+_F32 = np.float32
+
+# float32 constants shared by the built-ins (module globals are compile-time constants to Numba)
+_ZERO = _F32(0.0)
+_ONE = _F32(1.0)
+_TWO = _F32(2.0)
+_THREE = _F32(3.0)
+_HALF = _F32(0.5)
+
+# ---------------------------------------------------------------------------
+# Swizzles (shared by both modes)
+# ---------------------------------------------------------------------------
+_SWZ_SETS = ("xyzw", "rgba", "stpq")
+_swz_cache = {}
+
+
+def _swizzle(name, n):
+    """Tuple of component indices for swizzle *name* on a vecN, or None."""
+    key = (name, n)
+    r = _swz_cache.get(key, False)
+    if r is not False:
+        return r
+    r = None
+    if 1 <= len(name) <= 4:
+        for s in _SWZ_SETS:
+            if all(ch in s for ch in name):
+                idx = tuple(s.index(ch) for ch in name)
+                if max(idx) < n:
+                    r = idx
+                break
+    _swz_cache[key] = r
+    return r
+
+
+# ---------------------------------------------------------------------------
+# Python mode: value classes
+# ---------------------------------------------------------------------------
+def _f32(x):
+    if type(x) is _F32:
+        return x
+    return _F32(x)
+
+
+def _is_scalar(x):
+    return isinstance(x, (int, float, np.floating, np.integer, bool, np.bool_))
+
+
+def _pyname(x):
+    """GLSL type name of a dialect value or scalar, for error messages."""
+    return x.glsl_name if isinstance(x, _Value) else "float"
+
+
+class _Value:
+    __slots__ = ("_c",)
+    __array_ufunc__ = None        # numpy scalars defer to our reflected ops
+    size = 0
+    glsl_name = ""
+
+    def __setattr__(self, name, value):
+        if name == "_c":
+            object.__setattr__(self, name, value)
+        else:
+            raise AttributeError(f"{self.glsl_name} is immutable (cannot set .{name})")
+
+    def __init_subclass__(cls, components=None, dim=None, **kwargs):
+        """A concrete type (vec3, mat4, ...): its component count, matrix dimension and GLSL name."""
+        super().__init_subclass__(**kwargs)
+        if components is not None:
+            cls.size, cls.glsl_name = components, cls.__name__
+        if dim is not None:
+            cls.dim = dim
+
+    @classmethod
+    def _make(cls, comps):
+        o = object.__new__(cls)
+        o._c = tuple(comps)
+        return o
+
+    def __eq__(self, other):
+        return type(self) is type(other) and self._c == other._c
+
+    def __ne__(self, other):
+        return not self.__eq__(other)
+
+    __hash__ = None
+
+    def __reduce__(self):
+        return (type(self), tuple(float(c) for c in self._c))
+
+    def __pos__(self):
+        return self
+
+    def __neg__(self):
+        return self._make(-c for c in self._c)
+
+    def to_numpy(self):
+        return np.array(self._c, dtype=np.float32)
+
+
+def _ctor_plan(name, n, is_mat, descs):
+    """Check a constructor call; *descs* is a list of ('s',1)/('v',k)/('m',k).
+
+    Returns 'broadcast', 'diag', 'resize' or 'concat'; raises TypeError."""
+    if not descs:
+        raise TypeError(f"{name}(): constructor needs arguments")
+    if len(descs) == 1:
+        kind, k = descs[0]
+        if kind == "s":
+            return "diag" if is_mat else "broadcast"
+        if is_mat and kind == "m":
+            return "resize"
+        if not is_mat and kind == "v" and k >= n:
+            return "concat"          # truncation vec3(v4)
+        if kind == "m" and not is_mat:
+            raise TypeError(f"{name}({_descname(descs[0])}): cannot build a vector from a matrix")
+    if any(kind == "m" for kind, _ in descs):
+        raise TypeError(f"{name}({', '.join(map(_descname, descs))}): matrix arguments "
+                        f"only allowed alone")
+    need = n * n if is_mat else n
+    total = sum(k for _, k in descs)
+    lastk = descs[-1][1]
+    if total < need or total - lastk >= need:
+        raise TypeError(f"{name}({', '.join(map(_descname, descs))}): got {total} components,"
+                        f" {name} needs {need}")
+    return "concat"
+
+
+def _descname(d):
+    kind, k = d
+    return "float" if kind == "s" else (f"vec{k}" if kind == "v" else f"mat{int(math.isqrt(k))}")
+
+
+def _pydesc(a):
+    if isinstance(a, _Vec):
+        return ("v", a.size)
+    if isinstance(a, _Mat):
+        return ("m", a.size)
+    if _is_scalar(a):
+        return ("s", 1)
+    raise TypeError(f"unsupported constructor argument of type {type(a).__name__}")
+
+
+def _resize_mat(src_c, k, n):
+    """Column-major k x k -> n x n: upper-left block, identity elsewhere."""
+    out = []
+    for j in range(n):
+        for i in range(n):
+            if i < k and j < k:
+                out.append(src_c[j * k + i])
+            else:
+                out.append(_F32(1.0) if i == j else _F32(0.0))
+    return out
+
+
+def _flatten(args):
+    """The float32 components of constructor arguments, in order (GLSL 5.4.2)."""
+    comps = []
+    for a in args:
+        comps.extend(a._c if isinstance(a, _Value) else (_f32(a),))
+    return comps
+
+
+class _Vec(_Value):
+    __slots__ = ()
+
+    def __init__(self, *args):
+        n = self.size
+        plan = _ctor_plan(self.glsl_name, n, False, [_pydesc(a) for a in args])
+        if plan == "broadcast":
+            self._c = (_f32(args[0]),) * n
+            return
+        self._c = tuple(_flatten(args)[:n])
+
+    def __getattr__(self, name):
+        idx = _swizzle(name, self.size)
+        if idx is None:
+            raise AttributeError(f"{self.glsl_name} has no component or swizzle {name!r}")
+        c = self._c
+        if len(idx) == 1:
+            return c[idx[0]]
+        return _VECS[len(idx)]._make(c[i] for i in idx)
+
+    def __getitem__(self, i):
+        return self._c[operator.index(i)]
+
+    def __len__(self):
+        return self.size
+
+    def __iter__(self):
+        return iter(self._c)
+
+    def __repr__(self):
+        return f"{self.glsl_name}({', '.join(repr(float(c)) for c in self._c)})"
+
+    def _bin(self, other, op, sym, reflected=False):
+        if isinstance(other, _Vec):
+            if other.size != self.size:
+                a, b = (other, self) if reflected else (self, other)
+                raise TypeError(f"{a.glsl_name} {sym} {b.glsl_name}: sizes differ")
+            if reflected:
+                return self._make(op(y, x) for x, y in zip(self._c, other._c))
+            return self._make(op(x, y) for x, y in zip(self._c, other._c))
+        if _is_scalar(other):
+            s = _f32(other)
+            if reflected:
+                return self._make(op(s, x) for x in self._c)
+            return self._make(op(x, s) for x in self._c)
+        return NotImplemented
+
+    def __add__(self, o): return self._bin(o, operator.add, "+")
+    def __radd__(self, o): return self._bin(o, operator.add, "+", True)
+    def __sub__(self, o): return self._bin(o, operator.sub, "-")
+    def __rsub__(self, o): return self._bin(o, operator.sub, "-", True)
+
+    def __mul__(self, o):
+        if isinstance(o, _Mat):
+            return _py_vecmat(self, o)
+        return self._bin(o, operator.mul, "*")
+
+    def __rmul__(self, o): return self._bin(o, operator.mul, "*", True)
+    def __truediv__(self, o): return self._bin(o, _pydiv, "/")
+    def __rtruediv__(self, o): return self._bin(o, _pydiv, "/", True)
+
+
+def _pydiv(a, b):
+    with np.errstate(all="ignore"):
+        return a / b
+
+
+class _Mat(_Value):
+    __slots__ = ()
+    dim = 0
+
+    def __init__(self, *args):
+        n = self.dim
+        plan = _ctor_plan(self.glsl_name, n, True, [_pydesc(a) for a in args])
+        if plan == "diag":
+            s = _f32(args[0])
+            z = _F32(0.0)
+            self._c = tuple(s if i == j else z for j in range(n) for i in range(n))
+            return
+        if plan == "resize":
+            a = args[0]
+            self._c = tuple(_resize_mat(a._c, a.dim, n))
+            return
+        self._c = tuple(_flatten(args)[:n * n])
+
+    def __getitem__(self, i):
+        i = operator.index(i)
+        n = self.dim
+        if not 0 <= i < n:
+            raise IndexError(f"{self.glsl_name} column index {i} out of range")
+        return _VECS[n]._make(self._c[i * n:(i + 1) * n])
+
+    def __len__(self):
+        return self.dim
+
+    def __iter__(self):
+        return (self[i] for i in range(self.dim))
+
+    def __repr__(self):
+        cols = ", ".join("(" + ", ".join(repr(float(c)) for c in col._c) + ")" for col in self)
+        return f"{self.glsl_name}({cols})"
+
+    def _cw(self, other, op, sym, reflected=False):
+        if isinstance(other, _Mat):
+            if other.dim != self.dim:
+                a, b = (other, self) if reflected else (self, other)
+                raise TypeError(f"{a.glsl_name} {sym} {b.glsl_name}: sizes differ")
+            return self._make(op(x, y) for x, y in zip(self._c, other._c))
+        if _is_scalar(other):
+            s = _f32(other)
+            if reflected:
+                return self._make(op(s, x) for x in self._c)
+            return self._make(op(x, s) for x in self._c)
+        if isinstance(other, _Vec):
+            a, b = (other, self) if reflected else (self, other)
+            raise TypeError(f"{a.glsl_name} {sym} {b.glsl_name}: not defined")
+        return NotImplemented
+
+    def __add__(self, o): return self._cw(o, operator.add, "+")
+    def __radd__(self, o): return self._cw(o, operator.add, "+", True)
+    def __sub__(self, o): return self._cw(o, operator.sub, "-")
+    def __rsub__(self, o): return self._cw(o, operator.sub, "-", True)
+    def __truediv__(self, o): return self._cw(o, _pydiv, "/")
+    def __rtruediv__(self, o): return self._cw(o, _pydiv, "/", True)
+
+    def __mul__(self, o):
+        if isinstance(o, _Vec):
+            if o.size != self.dim:
+                raise TypeError(f"{self.glsl_name} * {o.glsl_name}: sizes differ")
+            return _py_matvec(self, o)
+        if isinstance(o, _Mat):
+            if o.dim != self.dim:
+                raise TypeError(f"{self.glsl_name} * {o.glsl_name}: sizes differ")
+            n = self.dim
+            comps = []
+            for j in range(n):
+                comps.extend(_py_matvec(self, o[j])._c)
+            return self._make(comps)
+        return self._cw(o, operator.mul, "*")
+
+    def __rmul__(self, o): return self._cw(o, operator.mul, "*", True)
+
+
+def _py_matvec(m, v):
+    # r_i = ((m0i*v0 + m1i*v1) + m2i*v2) + m3i*v3
+    n = m.dim
+    c = m._c
+    vc = v._c
+    out = []
+    for i in range(n):
+        acc = c[i] * vc[0]
+        for j in range(1, n):
+            acc = acc + c[j * n + i] * vc[j]
+        out.append(acc)
+    return _VECS[n]._make(out)
+
+
+def _py_vecmat(v, m):
+    n = m.dim
+    if v.size != n:
+        raise TypeError(f"{v.glsl_name} * {m.glsl_name}: sizes differ")
+    c = m._c
+    vc = v._c
+    out = []
+    for j in range(n):          # r_j = dot(v, column j), summed last to first
+        acc = vc[n - 1] * c[j * n + n - 1]
+        for i in range(n - 2, -1, -1):
+            acc = acc + vc[i] * c[j * n + i]
+        out.append(acc)
+    return _VECS[n]._make(out)
+
+
+class vec2(_Vec, components=2):
+    __slots__ = ()
+
+
+class vec3(_Vec, components=3):
+    __slots__ = ()
+
+
+class vec4(_Vec, components=4):
+    __slots__ = ()
+
+
+class mat2(_Mat, components=4, dim=2):
+    __slots__ = ()
+
+
+class mat3(_Mat, components=9, dim=3):
+    __slots__ = ()
+
+
+class mat4(_Mat, components=16, dim=4):
+    __slots__ = ()
+
+
+_VECS = {2: vec2, 3: vec3, 4: vec4}
+_MATS = {2: mat2, 3: mat3, 4: mat4}
+
+# ---------------------------------------------------------------------------
+# Type facts, declared once
+# ---------------------------------------------------------------------------
+# GLSL type name -> Python annotation (bool is a shader type too, but has no dialect class)
+TYPES = {"float": float32, "int": np.int32, "vec2": vec2, "vec3": vec3, "vec4": vec4,
+         "mat2": mat2, "mat3": mat3, "mat4": mat4}
+
+
+def size(type_name):
+    """Components of a GLSL type: float, int and bool 1, vecN N, matN N*N."""
+    return 1 if type_name in ("float", "int", "bool") else TYPES[type_name].size
+
+
+def is_integer(type_name):
+    """True for int and bool: both are stored as int32 (in attribute buffers and uniforms)."""
+    return type_name in ("int", "bool")

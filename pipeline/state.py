@@ -1,0 +1,32 @@
+"""The fixed-function state of a draw, in one place. SwiftShader's rule (PixelProcessor::State): a field
+whose value needs different kernel code is part of the compiled kernel's key, and is marked so here; every
+other field is a run-time argument of the stage loops (kernels.interface passes them from this object).
+Today every field is a run-time argument; blending, pixel formats and MSAA will add key fields."""
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+
+def run_time():
+    """A field passed to the kernels as an argument: changing it needs no new code."""
+    return field(metadata={"kernel_key": False})
+
+
+def kernel_key():
+    """A field the kernels are specialized on: each value has its own compiled loop."""
+    return field(metadata={"kernel_key": True})
+
+
+@dataclass(frozen=True)
+class PipelineState:
+    viewport: tuple = run_time()            # (x, y, width, height), before glViewport's clamping
+    cull_mode: int = run_time()             # geometry.culling.CULL_*
+    front_is_ccw: bool = run_time()
+    depth_test: bool = run_time()           # enabled and a depth attachment exists
+    depth_function: int = run_time()        # fragment.depth_test codes (GL's bit patterns)
+    depth_write: bool = run_time()
+    color_write_mask: np.uint32 = run_time()  # fragment.output_merge.write_mask of the colour mask
+
+    def kernel_key(self):
+        """The values of the fields the compiled kernels are specialized on."""
+        return tuple(getattr(self, f.name) for f in fields(self) if f.metadata["kernel_key"])
