@@ -15,7 +15,7 @@ import numba
 
 from ..kernels import fragment_loop, interface, vertex_loop
 from .errors import ShaderCompileError, explain
-from .transform import python_shader, refuse_recursion, transform
+from .transform import check_source, python_shader, transform
 
 PACKAGE = Path(__file__).resolve().parent.parent
 CACHE_DIR = Path(os.environ.get("PIPELINE_CACHE_DIR", PACKAGE.parent / ".cache"))
@@ -102,8 +102,8 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW):
     """The program's stage loops: compiled and cached, or (debug) plain Python running the shaders as
     written, so that a debugger can step through them. `variant` picks a stage-timing variant of the
     fragment loop (kernels.fragment_loop.STAGES)."""
-    refuse_recursion(program.vertex)
-    refuse_recursion(program.fragment)
+    check_source(program.vertex)
+    check_source(program.fragment)
     key = hashlib.sha256("\n".join([
         _FINGERPRINT, _file_digest(program.vertex.function), program.vertex.function.__qualname__,
         _file_digest(program.fragment.function), program.fragment.function.__qualname__, variant,

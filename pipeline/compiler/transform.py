@@ -94,6 +94,16 @@ def module_helpers(function):
             and value.__code__.co_filename == filename}
 
 
+def check_source(interface):
+    """What GLSL forbids and Numba would compile wrongly or report without a line: recursion, and names
+    defined nowhere, in the shader and the helpers it calls."""
+    refuse_recursion(interface)
+    helpers = module_helpers(interface.function)
+    for called in _reachable(interface.function, helpers):
+        kind = interface.kind if called is interface.function else "helper"
+        _refuse_undefined_names(called, kind, called.__globals__)
+
+
 def refuse_recursion(interface):
     """GLSL forbids recursion, even static (GLSL 3.30 section 6.1: no cycle in the static call graph). Numba
     compiles some recursion, but a call into another overload of a function still being compiled becomes a
@@ -134,8 +144,6 @@ def transform(function, kind, module_name):
     taken = _names_in(namespace, [function, *helpers.values()])
     float32_name, vec4_name = _fresh("float32_literal", taken), _fresh("discarded_color", taken)
     namespace.update({float32_name: np.float32, vec4_name: vec4})
-    for called in _reachable(function, helpers):
-        _refuse_undefined_names(called, kind if called is function else "helper", namespace)
     sys.modules[module_name] = module
     for name, helper in helpers.items():
         namespace[name] = _compile(helper, "helper", namespace, float32_name, vec4_name)
@@ -161,6 +169,7 @@ def _refuse_undefined_names(function, kind, namespace):
     own = {a.arg for node in ast.walk(tree) if isinstance(node, ast.arguments)
            for a in node.args + node.kwonlyargs + node.posonlyargs}
     own |= {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and not isinstance(n.ctx, ast.Load)}
+    own |= set(function.__code__.co_freevars)
     for node in ast.walk(tree):
         if (isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load) and node.id not in own
                 and node.id not in namespace and not hasattr(builtins, node.id)):

@@ -4,7 +4,7 @@ it runs on OpenGL contexts; tests point the "emulator" side at moderngl."""
 
 import numpy as np
 
-from pipeline.scene import program_pair
+from pipeline.tools.scene import program_pair
 
 BACKGROUND = (0, 0, 0, 0)
 SIZE = (32, 32)

@@ -18,7 +18,7 @@ No depth buffer.
 import moderngl
 import numpy as np
 
-from pipeline.scene import library_program
+from _scene_helpers import color_program, draw_coloured, framebuffer
 
 SIZE = (160, 64)
 BACKGROUND = (0, 0, 0, 0)
@@ -42,28 +42,21 @@ def pattern(column):
 
 
 def render(ctx):
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)])
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    prog = library_program(ctx, "color")
-    prog["mvp"].write(np.identity(4, dtype="f4").tobytes())
-
-    def draw(data):
-        vbo = ctx.buffer(data.tobytes())
-        ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")]).render(moderngl.TRIANGLES)
+    fbo = framebuffer(ctx, SIZE)
+    prog = color_program(ctx)
 
     ctx.disable(moderngl.CULL_FACE)
-    draw(pattern(0))
+    draw_coloured(ctx, prog, pattern(0))
     ctx.enable(moderngl.CULL_FACE)
     for column, (cull, front) in enumerate((("back", "ccw"), ("front", "ccw"), ("back", "cw")), start=1):
         ctx.cull_face, ctx.front_face = cull, front
-        draw(pattern(column))
+        draw_coloured(ctx, prog, pattern(column))
     ctx.cull_face, ctx.front_face = "front_and_back", "ccw"
-    draw(pattern(4))
+    draw_coloured(ctx, prog, pattern(4))
     ctx.cull_face, ctx.front_face = "front", "cw"
     shifted = pattern(4)
     shifted[:, 1] -= 0.05
-    draw(shifted)
+    draw_coloured(ctx, prog, shifted)
     ctx.cull_face, ctx.front_face = "back", "ccw"
     ctx.disable(moderngl.CULL_FACE)
     return fbo

@@ -12,8 +12,9 @@ shares vertices across the whole mesh), so shared edges are exercised too.
 import moderngl
 import numpy as np
 
-from pipeline.scene import library_program
 from pipeline.transforms import look_at, perspective
+
+from _scene_helpers import color_program, draw_coloured, framebuffer, uv_sphere
 
 SIZE = (256, 192)
 BACKGROUND = (20, 24, 38, 255)  # the clear colour below, as bytes
@@ -49,22 +50,10 @@ def cube():
     return np.array(positions), np.array(normals), np.array(indices)
 
 
-def sphere(rings=14, segments=24):
-    """Unit UV sphere, indexed, CCW outside; normals = positions."""
-    positions = []
-    for i in range(rings + 1):
-        theta = np.pi * i / rings
-        for j in range(segments + 1):
-            phi = 2 * np.pi * j / segments
-            positions.append((np.sin(theta) * np.cos(phi), np.cos(theta), -np.sin(theta) * np.sin(phi)))
-    indices = []
-    for i in range(rings):
-        for j in range(segments):
-            a = i * (segments + 1) + j
-            b = a + segments + 1
-            indices += [a, b, a + 1, a + 1, b, b + 1]
-    positions = np.array(positions)
-    return positions, positions.copy(), np.array(indices)
+def sphere():
+    """Unit UV sphere (14 rings, 24 segments), indexed, CCW outside; normals = positions."""
+    positions, indices = uv_sphere(14, 24)
+    return positions, positions.copy(), indices
 
 
 def shaded(normals, model, colour):
@@ -76,14 +65,11 @@ def shaded(normals, model, colour):
 
 
 def render(ctx):
-    prog = library_program(ctx, "color")
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)],
-                          depth_attachment=ctx.depth_renderbuffer(SIZE))
-    fbo.use()
-    fbo.clear(20 / 255, 24 / 255, 38 / 255, 1.0, depth=1.0)
-    ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-
     view_proj = perspective(45.0, SIZE[0] / SIZE[1], 0.5, 30.0) @ look_at((4.5, 3.5, 7.0), (0.0, 0.3, 0.0))
+    prog = color_program(ctx, view_proj)
+    fbo = framebuffer(ctx, SIZE, depth_buffer=True, clear=(20 / 255, 24 / 255, 38 / 255, 1.0),
+                      enable=moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+
     objects = [  # (mesh, model matrix, colour)
         (cube(), rotation((0, 1, 0), 20) @ np.diag([1.1, 1.1, 1.1, 1.0]), (0.95, 0.35, 0.25)),
         (cube(), np.array([[1, 0, 0, 1.2], [0, 1, 0, 0.6], [0, 0, 1, 0.3], [0, 0, 0, 1]])
@@ -97,10 +83,5 @@ def render(ctx):
     ]
     for (positions, normals, indices), model, colour in objects:
         world = positions @ model[:3, :3].T + model[:3, 3]
-        data = np.hstack([world, shaded(normals, model, colour)]).astype("f4")
-        vbo = ctx.buffer(data.tobytes())
-        ibo = ctx.buffer(indices.astype("u4").tobytes())
-        vao = ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")], index_buffer=ibo)
-        prog["mvp"].write(view_proj.T.astype("f4").tobytes())  # column-major, as GLSL wants
-        vao.render(moderngl.TRIANGLES)
+        draw_coloured(ctx, prog, np.hstack([world, shaded(normals, model, colour)]), indices)
     return fbo

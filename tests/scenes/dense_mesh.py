@@ -15,38 +15,10 @@ The fill rule must give every pixel centre to exactly one triangle of a mesh.
 import moderngl
 import numpy as np
 
-from pipeline.dialect import flat
-from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
-from pipeline.scene import library_program, program_pair
+from _scene_helpers import color_program, draw_coloured, flat_program, framebuffer, uv_sphere
 
 SIZE = (128, 96)
 BACKGROUND = (0, 0, 0, 0)
-
-
-def flat_vertex(in_pos: vec2, in_color: vec3) -> {"v_color": flat(vec3)}:
-    gl_Position = vec4(in_pos, 0.0, 1.0)
-    v_color = in_color
-    return gl_Position, v_color
-
-
-def flat_fragment(v_color: vec3) -> vec4:
-    return vec4(v_color, 1.0)
-
-
-FLAT_VERT = """
-#version 330
-in vec2 in_pos;
-in vec3 in_color;
-flat out vec3 v_color;
-void main() { gl_Position = vec4(in_pos, 0.0, 1.0); v_color = in_color; }
-"""
-
-FLAT_FRAG = """
-#version 330
-flat in vec3 v_color;
-out vec4 f_color;
-void main() { f_color = vec4(v_color, 1.0); }
-"""
 
 
 def grid(nx, ny, rng):
@@ -67,46 +39,32 @@ def grid(nx, ny, rng):
 
 
 def sphere(rings, segments, centre, radius, aspect):
+    """The unit sphere mirrored in z (so its triangles are listed the other way round), tilted so the pole
+    is visible, projected orthographically (z into [-1, 1]); colours from the mirrored position."""
+    unit, indices = uv_sphere(rings, segments)
     pos, col = [], []
-    for i in range(rings + 1):
-        theta = np.pi * i / rings
-        for j in range(segments + 1):
-            phi = 2 * np.pi * j / segments
-            p = np.array([np.sin(theta) * np.cos(phi), np.cos(theta), np.sin(theta) * np.sin(phi)])
-            # tilt it so the pole is visible, then orthographic projection, z into [-1, 1]
-            t = np.radians(50)
-            q = np.array([p[0], p[1] * np.cos(t) - p[2] * np.sin(t), p[1] * np.sin(t) + p[2] * np.cos(t)])
-            pos.append((centre[0] + radius * q[0] / aspect, centre[1] + radius * q[1], 0.5 * q[2]))
-            col.append(0.5 + 0.5 * p)
-    indices = []
-    for i in range(rings):
-        for j in range(segments):
-            a = i * (segments + 1) + j
-            b = a + segments + 1
-            indices += [a, a + 1, b, a + 1, b + 1, b]
-    return np.array(pos), np.array(col), np.array(indices)
+    t = np.radians(50)
+    for x, y, z in unit:
+        p = np.array([x, y, -z])
+        q = np.array([p[0], p[1] * np.cos(t) - p[2] * np.sin(t), p[1] * np.sin(t) + p[2] * np.cos(t)])
+        pos.append((centre[0] + radius * q[0] / aspect, centre[1] + radius * q[1], 0.5 * q[2]))
+        col.append(0.5 + 0.5 * p)
+    return np.array(pos), np.array(col), indices.reshape(-1, 3)[:, [0, 2, 1]].reshape(-1)
 
 
 def render(ctx):
     rng = np.random.default_rng(1234)
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)])
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
+    fbo = framebuffer(ctx, SIZE)
 
     # 1. the jittered grid, flat colours
     pos, indices = grid(48, 36, rng)
     colours = rng.uniform(0.15, 1.0, size=(len(pos), 3))
-    prog = program_pair(ctx, python=(flat_vertex, flat_fragment), glsl=(FLAT_VERT, FLAT_FRAG))
+    prog = flat_program(ctx)
     vbo = ctx.buffer(np.hstack([pos, colours]).astype("f4").tobytes())
     ibo = ctx.buffer(indices.astype("u4").tobytes())
     ctx.vertex_array(prog, [(vbo, "2f 3f", "in_pos", "in_color")], index_buffer=ibo).render(moderngl.TRIANGLES)
 
     # 2. the dense sphere, smooth colours, 16-bit indices
     pos, col, indices = sphere(30, 48, (0.25, -0.05), 0.8, SIZE[0] / SIZE[1])
-    prog = library_program(ctx, "color")
-    prog["mvp"].write(np.identity(4, dtype="f4").tobytes())
-    vbo = ctx.buffer(np.hstack([pos, col]).astype("f4").tobytes())
-    ibo = ctx.buffer(indices.astype("u2").tobytes())
-    ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")], index_buffer=ibo,
-                     index_element_size=2).render(moderngl.TRIANGLES)
+    draw_coloured(ctx, color_program(ctx), np.hstack([pos, col]), indices, index_size=2)
     return fbo

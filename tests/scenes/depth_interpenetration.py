@@ -18,8 +18,9 @@
 import moderngl
 import numpy as np
 
-from pipeline.scene import library_program
 from pipeline.transforms import perspective
+
+from _scene_helpers import color_program, draw_coloured, framebuffer
 
 SIZE = (112, 84)
 BACKGROUND = (0, 0, 0, 0)
@@ -34,18 +35,12 @@ def quad(centre, u, v, colours):
 
 
 def render(ctx):
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)],
-                          depth_attachment=ctx.depth_renderbuffer(SIZE))
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-    ctx.enable(moderngl.DEPTH_TEST)
-    prog = library_program(ctx, "color")
-    prog["mvp"].write(perspective(50.0, SIZE[0] / SIZE[1], 1.0, 20.0).T.astype("f4").tobytes())
+    fbo = framebuffer(ctx, SIZE, depth_buffer=True, enable=moderngl.DEPTH_TEST)
+    prog = color_program(ctx, perspective(50.0, SIZE[0] / SIZE[1], 1.0, 20.0))
 
     def draw(data, depth_func):
         ctx.depth_func = depth_func
-        vbo = ctx.buffer(data.tobytes())
-        ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")]).render(moderngl.TRIANGLES)
+        draw_coloured(ctx, prog, data)
 
     red = [(1, 0.2, 0.1), (0.8, 0.1, 0.1), (1, 0.4, 0.3), (0.7, 0.2, 0.2)]
     green = [(0.1, 0.9, 0.2), (0.3, 1, 0.3), (0.1, 0.6, 0.1), (0.2, 0.8, 0.4)]

@@ -16,19 +16,15 @@ back; behind it, a plain wall. The fragment shader
 import moderngl
 import numpy as np
 
-from pipeline.dialect import discard
+from pipeline.glsl import discard
 from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
-from pipeline.scene import library_program, program_pair
-from pipeline.transforms import perspective
+from pipeline.tools.scene import program_pair
+from pipeline.transforms import column_major, perspective
+
+from _scene_helpers import UV_VERT, color_program, draw_coloured, framebuffer, uv_vertex
 
 SIZE = (112, 84)
 BACKGROUND = (0, 0, 0, 0)
-
-
-def ribbon_vertex(in_pos: vec3, in_uv: vec2, *, mvp: mat4) -> {"v_uv": vec2}:
-    gl_Position = mvp * vec4(in_pos, 1.0)
-    v_uv = in_uv
-    return gl_Position, v_uv
 
 
 def ribbon_fragment(v_uv: vec2, gl_FragCoord: vec4, gl_FrontFacing: bool) -> vec4:
@@ -41,15 +37,6 @@ def ribbon_fragment(v_uv: vec2, gl_FragCoord: vec4, gl_FrontFacing: bool) -> vec
         return vec4(v_uv.x, v_uv.y, gl_FragCoord.x / 112.0, 1.0)
     return vec4(fract(gl_FragCoord.z * 16.0), gl_FragCoord.w * 2.5, 1.0 - gl_FragCoord.x / 112.0, 1.0)
 
-
-RIBBON_VERT = """
-#version 330
-uniform mat4 mvp;
-in vec3 in_pos;
-in vec2 in_uv;
-out vec2 v_uv;
-void main() { gl_Position = mvp * vec4(in_pos, 1.0); v_uv = in_uv; }
-"""
 
 RIBBON_FRAG = """
 #version 330
@@ -68,13 +55,9 @@ void main() {
 
 
 def render(ctx):
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)],
-                          depth_attachment=ctx.depth_renderbuffer(SIZE))
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    ctx.enable(moderngl.DEPTH_TEST)
+    fbo = framebuffer(ctx, SIZE, depth_buffer=True, enable=moderngl.DEPTH_TEST)
     ctx.disable(moderngl.CULL_FACE)
-    mvp = perspective(55.0, SIZE[0] / SIZE[1], 0.5, 20.0).T.astype("f4").tobytes()
+    mvp = perspective(55.0, SIZE[0] / SIZE[1], 0.5, 20.0)
 
     # the ribbon: 24 segments along x in [-2.2, 2.2], width 1.4, twisting 180 degrees about x, at z = -4
     n = 24
@@ -89,8 +72,8 @@ def render(ctx):
     for i in range(n):
         a, b, c, d = 2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3
         indices += [a, c, b, b, c, d]
-    prog = program_pair(ctx, python=(ribbon_vertex, ribbon_fragment), glsl=(RIBBON_VERT, RIBBON_FRAG))
-    prog["mvp"].write(mvp)
+    prog = program_pair(ctx, python=(uv_vertex, ribbon_fragment), glsl=(UV_VERT, RIBBON_FRAG))
+    prog["mvp"].write(column_major(mvp))
     vbo = ctx.buffer(np.array(rows, dtype="f4").tobytes())
     ibo = ctx.buffer(np.array(indices, dtype="u4").tobytes())
     ctx.vertex_array(prog, [(vbo, "3f 2f", "in_pos", "in_uv")], index_buffer=ibo).render(moderngl.TRIANGLES)
@@ -99,7 +82,5 @@ def render(ctx):
     wall = np.array([(-4, -3, -7, 0.2, 0.2, 0.3), (4, -3, -7, 0.3, 0.2, 0.2), (4, 3, -7, 0.2, 0.3, 0.2),
                      (-4, -3, -7, 0.2, 0.2, 0.3), (4, 3, -7, 0.2, 0.3, 0.2), (-4, 3, -7, 0.3, 0.3, 0.3)],
                     dtype="f4")
-    prog = library_program(ctx, "color")
-    prog["mvp"].write(mvp)
-    ctx.vertex_array(prog, [(ctx.buffer(wall.tobytes()), "3f 3f", "in_pos", "in_color")]).render()
+    draw_coloured(ctx, color_program(ctx, mvp), wall)
     return fbo

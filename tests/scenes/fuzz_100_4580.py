@@ -1,6 +1,6 @@
 """Fuzzer regression (seed 100, case 4580): a nearly degenerate triangle crossing the near plane with
 culling on; Mesa's draw-module cull stage drops it on the sign of a float determinant (draw_pipe_cull.c)."""
-from pipeline.fuzz import Case, render_case
+from pipeline.tools.fuzz import Case, render_case
 
 SIZE = (32, 23)
 BACKGROUND = (0, 0, 0, 0)

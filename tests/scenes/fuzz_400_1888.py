@@ -1,6 +1,6 @@
 """Fuzzer regression (seed 400, case 1888): a degenerate clipped triangle whose depth plane is infinite;
 the NaN depth becomes 1.0 in llvmpipe's clamp (x86 minps), so it passes a ">=" test against a cleared buffer."""
-from pipeline.fuzz import Case, render_case
+from pipeline.tools.fuzz import Case, render_case
 
 SIZE = (33, 19)
 BACKGROUND = (0, 0, 0, 0)

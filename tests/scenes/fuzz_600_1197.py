@@ -1,6 +1,6 @@
 """Fuzzer regression (seed 600, case 1197): a clipped sliver whose float determinant is exactly zero;
 Mesa's draw cull stage counts that as back facing, so with front culling it is drawn."""
-from pipeline.fuzz import Case, render_case
+from pipeline.tools.fuzz import Case, render_case
 
 SIZE = (19, 44)
 BACKGROUND = (0, 0, 0, 0)

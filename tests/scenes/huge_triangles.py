@@ -20,7 +20,9 @@ the plane, float32) decides the bytes.
 import moderngl
 import numpy as np
 
-from pipeline.scene import library_program
+from pipeline.tools.scene import library_program
+
+from _scene_helpers import framebuffer
 
 SIZE = (96, 80)
 BACKGROUND = (0, 0, 0, 0)
@@ -64,9 +66,7 @@ def render(ctx):
     # 5. all on the far right: culled by the x <= w outcode, draws nothing
     tris += [vertex(1.5e3, -1e4), vertex(1e5, 0.0), vertex(2.0, 1e4)]
 
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)])
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
+    fbo = framebuffer(ctx, SIZE)
     prog = library_program(ctx, "clip_space")
     vbo = ctx.buffer(np.array(tris, dtype="f4").tobytes())
     ctx.vertex_array(prog, [(vbo, "4f 3f", "in_pos", "in_color")]).render(moderngl.TRIANGLES)

@@ -19,7 +19,9 @@ import moderngl
 import numpy as np
 
 from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
-from pipeline.scene import program_pair
+from pipeline.tools.scene import program_pair
+
+from _scene_helpers import COLOUR_FRAG, colour_fragment, framebuffer
 
 SIZE = (96, 96)
 BACKGROUND = (0, 0, 0, 0)
@@ -31,10 +33,6 @@ def inst_vertex(in_pos: vec2, in_color: vec3, in_offset: vec2, in_tint: vec3,
     gl_Position = vec4(in_pos * scale + in_offset, 0.0, 1.0)
     v_color = mix(in_color, in_tint, float(gl_InstanceID) / 23.0)
     return gl_Position, v_color
-
-
-def inst_fragment(v_color: vec3) -> vec4:
-    return vec4(v_color, 1.0)
 
 
 INST_VERT = """
@@ -51,13 +49,6 @@ void main() {
 }
 """
 
-INST_FRAG = """
-#version 330
-in vec3 v_color;
-out vec4 f_color;
-void main() { f_color = vec4(v_color, 1.0); }
-"""
-
 
 def render(ctx):
     # the house: a square body (4 vertices) and a roof, in a 0.3-unit box around the origin
@@ -71,16 +62,14 @@ def render(ctx):
     tints = np.zeros(24, dtype=[("tint", "f4", 3), ("pad", "f4")])
     tints["tint"] = [(0.5 + 0.5 * np.cos(i), 0.5 + 0.5 * np.sin(i), (i % 5) / 4) for i in range(24)]
 
-    prog = program_pair(ctx, python=(inst_vertex, inst_fragment), glsl=(INST_VERT, INST_FRAG))
+    prog = program_pair(ctx, python=(inst_vertex, colour_fragment), glsl=(INST_VERT, COLOUR_FRAG))
     vao = ctx.vertex_array(prog, [
         (ctx.buffer(mesh.tobytes()), "2f 3f", "in_pos", "in_color"),
         (ctx.buffer(offsets.tobytes()), "2f /i", "in_offset"),
         (ctx.buffer(tints.tobytes()), "3f 4x /i", "in_tint"),
     ], index_buffer=ctx.buffer(indices.tobytes()))
 
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)])
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
+    fbo = framebuffer(ctx, SIZE)
     vao.render(moderngl.TRIANGLES, instances=24)
     vao2 = ctx.vertex_array(prog, [
         (ctx.buffer(mesh.tobytes()), "2f 3f", "in_pos", "in_color"),

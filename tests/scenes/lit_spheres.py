@@ -15,41 +15,18 @@ emulator: this scene is byte-exact all the same, but the same scene at
 import moderngl
 import numpy as np
 
-from pipeline.scene import library_program
-from pipeline.transforms import look_at, perspective
+from pipeline.tools.scene import library_program
+from pipeline.transforms import column_major, look_at, perspective
+
+from _scene_helpers import framebuffer, uv_sphere
 
 SIZE = (128, 96)
 BACKGROUND = (0, 0, 0, 0)
 EYE = np.array([0.0, 1.2, 7.5])
 
 
-def sphere(rings=16, segments=24):
-    """Unit UV sphere, indexed, CCW outside; position = normal."""
-    pos = []
-    for i in range(rings + 1):
-        theta = np.pi * i / rings
-        for j in range(segments + 1):
-            phi = 2 * np.pi * j / segments
-            pos.append((np.sin(theta) * np.cos(phi), np.cos(theta), -np.sin(theta) * np.sin(phi)))
-    idx = []
-    for i in range(rings):
-        for j in range(segments):
-            a = i * (segments + 1) + j
-            b = a + segments + 1
-            idx += [a, b, a + 1, a + 1, b, b + 1]
-    return np.array(pos), np.array(idx)
-
-
-def mat_bytes(m):
-    return np.ascontiguousarray(m.T, dtype="f4").tobytes()  # column-major, as GLSL wants
-
-
 def render(ctx):
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)],
-                          depth_attachment=ctx.depth_renderbuffer(SIZE))
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+    fbo = framebuffer(ctx, SIZE, depth_buffer=True, enable=moderngl.DEPTH_TEST | moderngl.CULL_FACE)
 
     prog = library_program(ctx, "lit")
     light = np.array([-0.5, 0.8, 0.6])
@@ -58,7 +35,7 @@ def render(ctx):
     prog["ambient"].value = 0.18
     view_proj = perspective(40.0, SIZE[0] / SIZE[1], 1.0, 30.0) @ look_at(EYE, (0.0, 0.0, 0.0))
 
-    pos, idx = sphere()
+    pos, idx = uv_sphere(16, 24)  # position = normal
     ibo = ctx.buffer(idx.astype("u4").tobytes())
     colours = [(0.9, 0.2, 0.2), (0.2, 0.8, 0.3), (0.25, 0.4, 0.95), (0.9, 0.75, 0.2), (0.8, 0.3, 0.8),
                (0.2, 0.8, 0.8), (0.95, 0.55, 0.25), (0.6, 0.6, 0.6), (0.5, 0.9, 0.4)]
@@ -75,9 +52,9 @@ def render(ctx):
         normal_matrix = np.linalg.inv(model[:3, :3]).T
         data = np.hstack([pos, pos, np.tile(colours[k], (len(pos), 1))]).astype("f4")
         vbo = ctx.buffer(data.tobytes())
-        prog["mvp"].write(mat_bytes(view_proj @ model))
-        prog["model"].write(mat_bytes(model))
-        prog["normal_matrix"].write(mat_bytes(normal_matrix))
+        prog["mvp"].write(column_major(view_proj @ model))
+        prog["model"].write(column_major(model))
+        prog["normal_matrix"].write(column_major(normal_matrix))
         prog["shininess"].value = [3.3, 7.7, 13.1, 21.9, 33.3, 47.5, 70.2, 111.0, 250.0][k]
         ctx.vertex_array(prog, [(vbo, "3f 3f 3f", "in_pos", "in_normal", "in_color")],
                          index_buffer=ibo).render(moderngl.TRIANGLES)

@@ -18,8 +18,9 @@ clipper's attribute interpolation shows in the bytes.
 import moderngl
 import numpy as np
 
-from pipeline.scene import library_program
 from pipeline.transforms import perspective
+
+from _scene_helpers import color_program, draw_coloured, framebuffer
 
 SIZE = (112, 84)
 BACKGROUND = (0, 0, 0, 0)
@@ -27,11 +28,7 @@ NEAR, FAR = 0.5, 100.0
 
 
 def render(ctx):
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)],
-                          depth_attachment=ctx.depth_renderbuffer(SIZE))
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    ctx.enable(moderngl.DEPTH_TEST)
+    fbo = framebuffer(ctx, SIZE, depth_buffer=True, enable=moderngl.DEPTH_TEST)
 
     tris = []  # (position, colour) per vertex, three per triangle; camera at the origin looking down -z
     # floor y = -1.5: a 6 x 4 grid of quads over x in [-30, 30], z in [-60, 20] (z > 0 is behind the eye)
@@ -54,9 +51,6 @@ def render(ctx):
     # on the near plane itself (z = -NEAR exactly in eye space)
     tris += [((-0.1, -0.2, -NEAR), (1, 0.5, 0)), ((0.02, -0.2, -NEAR), (1, 0.5, 0)), ((-0.05, -0.1, -NEAR), (1, 0.5, 0))]
 
-    data = np.array([p + tuple(c) for p, c in tris], dtype="f4")
-    prog = library_program(ctx, "color")
-    prog["mvp"].write(perspective(70.0, SIZE[0] / SIZE[1], NEAR, FAR).T.astype("f4").tobytes())
-    vbo = ctx.buffer(data.tobytes())
-    ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")]).render(moderngl.TRIANGLES)
+    prog = color_program(ctx, perspective(70.0, SIZE[0] / SIZE[1], NEAR, FAR))
+    draw_coloured(ctx, prog, [p + tuple(c) for p, c in tris])
     return fbo

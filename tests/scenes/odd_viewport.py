@@ -12,34 +12,24 @@
 
 Everything through the library `color` shader, no depth.
 """
-import moderngl
-import numpy as np
-
-from pipeline.scene import library_program
+from _scene_helpers import color_program, draw_coloured, framebuffer
 
 SIZE = (97, 61)
 BACKGROUND = (0, 0, 0, 0)
 
 
 def render(ctx):
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)])
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    prog = library_program(ctx, "color")
-    prog["mvp"].write(np.identity(4, dtype="f4").tobytes())
-
-    def draw(rows):
-        vbo = ctx.buffer(np.array(rows, dtype="f4").tobytes())
-        ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")]).render(moderngl.TRIANGLES)
+    fbo = framebuffer(ctx, SIZE)
+    prog = color_program(ctx)
 
     ctx.viewport = (13, 7, 61, 45)
-    draw([(-1.3, -1.2, 0, 1, 0, 0), (1.25, -1.4, 0, 0, 1, 0), (1.1, 1.35, 0, 0, 0, 1),
-          (-1.3, -1.2, 0, 1, 0, 0), (1.1, 1.35, 0, 0, 0, 1), (-1.4, 1.2, 0, 1, 1, 0)])
-    draw([(-0.5, -0.6, 0, 1, 1, 1), (0.4, -0.3, 0, 0.2, 0.2, 0.2), (-0.1, 0.7, 0, 0.9, 0.4, 0.1)])
+    draw_coloured(ctx, prog, [(-1.3, -1.2, 0, 1, 0, 0), (1.25, -1.4, 0, 0, 1, 0), (1.1, 1.35, 0, 0, 0, 1),
+                              (-1.3, -1.2, 0, 1, 0, 0), (1.1, 1.35, 0, 0, 0, 1), (-1.4, 1.2, 0, 1, 1, 0)])
+    draw_coloured(ctx, prog, [(-0.5, -0.6, 0, 1, 1, 1), (0.4, -0.3, 0, 0.2, 0.2, 0.2), (-0.1, 0.7, 0, 0.9, 0.4, 0.1)])
 
     ctx.viewport = (70, 40, 40, 30)
-    draw([(-1.6, -0.2, 0, 0, 1, 1), (1.7, -1.5, 0, 1, 0, 1), (0.9, 1.9, 0, 1, 1, 0)])
+    draw_coloured(ctx, prog, [(-1.6, -0.2, 0, 0, 1, 1), (1.7, -1.5, 0, 1, 0, 1), (0.9, 1.9, 0, 1, 1, 0)])
 
     ctx.viewport = (-9, -5, 30, 24)
-    draw([(-0.4, -0.9, 0, 1, 0.5, 0), (1.3, 0.1, 0, 0, 0.5, 1), (0.2, 1.2, 0, 0.5, 1, 0.5)])
+    draw_coloured(ctx, prog, [(-0.4, -0.9, 0, 1, 0.5, 0), (1.3, 0.1, 0, 0, 0.5, 1), (0.2, 1.2, 0, 0.5, 1, 0.5)])
     return fbo

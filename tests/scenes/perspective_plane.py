@@ -16,17 +16,13 @@ import moderngl
 import numpy as np
 
 from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
-from pipeline.scene import library_program, program_pair
-from pipeline.transforms import perspective
+from pipeline.tools.scene import program_pair
+from pipeline.transforms import column_major, perspective
+
+from _scene_helpers import UV_VERT, color_program, draw_coloured, framebuffer, uv_vertex
 
 SIZE = (128, 96)
 BACKGROUND = (0, 0, 0, 0)
-
-
-def checker_vertex(in_pos: vec3, in_uv: vec2, *, mvp: mat4) -> {"v_uv": vec2}:
-    gl_Position = mvp * vec4(in_pos, 1.0)
-    v_uv = in_uv
-    return gl_Position, v_uv
 
 
 def checker_fragment(v_uv: vec2) -> vec4:
@@ -34,15 +30,6 @@ def checker_fragment(v_uv: vec2) -> vec4:
     check = mod(cell.x + cell.y, 2.0)
     return vec4(fract(v_uv.x), fract(v_uv.y), 0.25 + 0.75 * check, 1.0)
 
-
-CHECKER_VERT = """
-#version 330
-uniform mat4 mvp;
-in vec3 in_pos;
-in vec2 in_uv;
-out vec2 v_uv;
-void main() { gl_Position = mvp * vec4(in_pos, 1.0); v_uv = in_uv; }
-"""
 
 CHECKER_FRAG = """
 #version 330
@@ -57,22 +44,18 @@ void main() {
 
 
 def render(ctx):
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)],
-                          depth_attachment=ctx.depth_renderbuffer(SIZE))
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    ctx.enable(moderngl.DEPTH_TEST)
+    fbo = framebuffer(ctx, SIZE, depth_buffer=True, enable=moderngl.DEPTH_TEST)
     # camera at the origin looking down -z, 1 unit above the floor y = -1, slightly turned
     c, s = np.cos(np.radians(12)), np.sin(np.radians(12))
     view = np.array([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1]])
-    mvp = (perspective(60.0, SIZE[0] / SIZE[1], 0.1, 500.0) @ view).T.astype("f4").tobytes()
+    mvp = perspective(60.0, SIZE[0] / SIZE[1], 0.1, 500.0) @ view
 
     # the floor: x in [-60, 60], z in [-400, -0.3], uv (0..240, 0..800)
     floor_data = np.array([
         (-60, -1, -0.3, 0, 0), (60, -1, -0.3, 240, 0), (60, -1, -400, 240, 800), (-60, -1, -400, 0, 800),
     ], dtype="f4")
-    prog = program_pair(ctx, python=(checker_vertex, checker_fragment), glsl=(CHECKER_VERT, CHECKER_FRAG))
-    prog["mvp"].write(mvp)
+    prog = program_pair(ctx, python=(uv_vertex, checker_fragment), glsl=(UV_VERT, CHECKER_FRAG))
+    prog["mvp"].write(column_major(mvp))
     vbo = ctx.buffer(floor_data.tobytes())
     ibo = ctx.buffer(np.array([0, 1, 2, 0, 2, 3], dtype="u4").tobytes())
     ctx.vertex_array(prog, [(vbo, "3f 2f", "in_pos", "in_uv")], index_buffer=ibo).render()
@@ -90,9 +73,5 @@ def render(ctx):
         for j in range(len(ys) - 1):
             a = k * len(ys) + j
             idx += [a, a + len(ys), a + 1, a + 1, a + len(ys), a + len(ys) + 1]
-    prog = library_program(ctx, "color")
-    prog["mvp"].write(mvp)
-    vbo = ctx.buffer(np.hstack([pos, col]).astype("f4").tobytes())
-    ibo = ctx.buffer(np.array(idx, dtype="u4").tobytes())
-    ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")], index_buffer=ibo).render()
+    draw_coloured(ctx, color_program(ctx, mvp), np.hstack([pos, col]), idx)
     return fbo

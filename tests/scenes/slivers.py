@@ -23,38 +23,10 @@ the wrong one of two neighbours shows.
 import moderngl
 import numpy as np
 
-from pipeline.dialect import flat
-from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
-from pipeline.scene import program_pair
+from _scene_helpers import flat_program, framebuffer
 
 SIZE = (128, 64)
 BACKGROUND = (0, 0, 0, 0)
-
-
-def win_vertex(in_pos: vec2, in_color: vec3) -> {"v_color": flat(vec3)}:
-    gl_Position = vec4(in_pos, 0.0, 1.0)
-    v_color = in_color
-    return gl_Position, v_color
-
-
-def win_fragment(v_color: vec3) -> vec4:
-    return vec4(v_color, 1.0)
-
-
-WIN_VERT = """
-#version 330
-in vec2 in_pos;
-in vec3 in_color;
-flat out vec3 v_color;
-void main() { gl_Position = vec4(in_pos, 0.0, 1.0); v_color = in_color; }
-"""
-
-WIN_FRAG = """
-#version 330
-flat in vec3 v_color;
-out vec4 f_color;
-void main() { f_color = vec4(v_color, 1.0); }
-"""
 
 
 def render(ctx):
@@ -97,10 +69,8 @@ def render(ctx):
     colours = np.repeat(rng.uniform(0.2, 1.0, size=(len(tris), 3)), 3, axis=0)
     data = np.hstack([ndc, colours]).astype("f4")
 
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)])
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    prog = program_pair(ctx, python=(win_vertex, win_fragment), glsl=(WIN_VERT, WIN_FRAG))
+    fbo = framebuffer(ctx, SIZE)
+    prog = flat_program(ctx)
     vbo = ctx.buffer(data.tobytes())
     ctx.vertex_array(prog, [(vbo, "2f 3f", "in_pos", "in_color")]).render(moderngl.TRIANGLES)
     return fbo

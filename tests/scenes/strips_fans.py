@@ -18,7 +18,7 @@ second strip (bottom); index buffers pick sub-sequences. Draws:
 import moderngl
 import numpy as np
 
-from pipeline.scene import library_program
+from _scene_helpers import color_program, framebuffer
 
 SIZE = (128, 96)
 BACKGROUND = (0, 0, 0, 0)
@@ -44,12 +44,8 @@ def render(ctx):
         rows.append((x, y, 0.0, 0.2, 0.4 + 0.035 * k, 1.0 - 0.04 * k))
     vbo = ctx.buffer(np.array(rows, dtype="f4").tobytes())
 
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)])
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    ctx.enable(moderngl.CULL_FACE)
-    prog = library_program(ctx, "color")
-    prog["mvp"].write(np.identity(4, dtype="f4").tobytes())
+    fbo = framebuffer(ctx, SIZE, enable=moderngl.CULL_FACE)
+    prog = color_program(ctx)
     vao = ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")])
 
     # 1. strip, first=2, vertices=9

@@ -20,10 +20,12 @@ smooth, middle flat, right noperspective. The varyings carry a stripe pattern
 import moderngl
 import numpy as np
 
-from pipeline.dialect import flat, noperspective
+from pipeline.glsl import flat, noperspective
 from pipeline.glsl import *  # the shader dialect (shadows abs, min, max, round, pow: CPU code uses numpy)
-from pipeline.scene import program_pair
-from pipeline.transforms import perspective
+from pipeline.tools.scene import program_pair
+from pipeline.transforms import column_major, perspective
+
+from _scene_helpers import framebuffer
 
 SIZE = (144, 64)
 BACKGROUND = (0, 0, 0, 0)
@@ -93,13 +95,9 @@ def render(ctx):
         # a tilted triangle leaving the panel on the left and at the top
         (-4.0, 0.5, -3.0, 0.0, 1.0, 0.2), (1.0, -0.5, -8.0, 1.0, 0.3, 0.9), (-0.5, 4.0, -5.0, 0.4, 0.0, 0.5),
     ]
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)],
-                          depth_attachment=ctx.depth_renderbuffer(SIZE))
-    fbo.use()
-    fbo.clear(0.0, 0.0, 0.0, 0.0)
-    ctx.enable(moderngl.DEPTH_TEST)
+    fbo = framebuffer(ctx, SIZE, depth_buffer=True, enable=moderngl.DEPTH_TEST)
     prog = program_pair(ctx, python=(var_vertex, var_fragment), glsl=(VAR_VERT, VAR_FRAG))
-    prog["mvp"].write(perspective(70.0, 48 / 64, 0.5, 50.0).T.astype("f4").tobytes())
+    prog["mvp"].write(column_major(perspective(70.0, 48 / 64, 0.5, 50.0)))
     vbo = ctx.buffer(np.array(rows, dtype="f4").tobytes())
     vao = ctx.vertex_array(prog, [(vbo, "3f 3f", "in_pos", "in_color")])
     for panel in range(3):

@@ -4,7 +4,9 @@ import moderngl
 import numpy as np
 
 from pipeline.glsl import *
-from pipeline.scene import program_pair
+from pipeline.tools.scene import program_pair
+
+from _scene_helpers import COLOUR_FRAG, colour_fragment
 
 SIZE = (96, 64)
 
@@ -13,10 +15,6 @@ def id_vertex(in_pos: vec2, gl_VertexID: int, gl_InstanceID: int) -> {"v_color":
     shift = vec2(float(gl_InstanceID) * 0.9, 0.0)
     color = vec3(fract(float(gl_VertexID) * 0.37), float(gl_InstanceID) * 0.5 + 0.25, float(gl_VertexID % 3) * 0.4)
     return vec4(in_pos + shift, 0.0, 1.0), color
-
-
-def id_fragment(v_color: vec3) -> vec4:
-    return vec4(v_color, 1.0)
 
 
 VERTEX = """#version 330
@@ -28,15 +26,10 @@ void main() {
     gl_Position = vec4(in_pos + shift, 0.0, 1.0);
 }
 """
-FRAGMENT = """#version 330
-in vec3 v_color;
-out vec4 f_color;
-void main() { f_color = vec4(v_color, 1.0); }
-"""
 
 
 def render(ctx):
-    prog = program_pair(ctx, python=(id_vertex, id_fragment), glsl=(VERTEX, FRAGMENT))
+    prog = program_pair(ctx, python=(id_vertex, colour_fragment), glsl=(VERTEX, COLOUR_FRAG))
     fbo = ctx.simple_framebuffer(SIZE)
     fbo.use()
     fbo.clear(0.0, 0.0, 0.0, 0.0)

@@ -21,3 +21,32 @@ def fragment_reads_unknown_varying(v_normal: vec3) -> vec4:
 
 def fragment_without_annotation(v_color) -> vec4:
     return vec4(v_color, 1.0)
+
+
+def fragment_imports_math(v_color: vec3) -> vec4:
+    import math  # line 27: not in the dialect
+    return vec4(v_color, 1.0)
+
+
+def fragment_reads_undefined_name(v_color: vec3) -> vec4:
+    return vec4(v_color * undefined_name, 1.0)  # line 32: defined nowhere
+
+
+def halve(x: float, n: int) -> float:
+    return x if n <= 0 else halve(x * 0.5, n - 1)  # line 36: calls itself (GLSL forbids recursion)
+
+
+def ping(x: float, n: int) -> float:
+    return x if n <= 0 else pong(x * 0.5, n - 1)
+
+
+def pong(x: float, n: int) -> float:
+    return x if n <= 0 else ping(x * 0.5, n - 1)  # line 44: closes the cycle
+
+
+def fragment_calls_recursive_helper(v_color: vec3) -> vec4:
+    return vec4(v_color * halve(1.0, 1), 1.0)
+
+
+def fragment_calls_mutually_recursive_helpers(v_color: vec3) -> vec4:
+    return vec4(v_color * ping(1.0, 1), 1.0)

@@ -8,8 +8,8 @@ import warnings
 import numpy as np
 import pytest
 
-from pipeline import reference
-from pipeline.reference import NotLlvmpipeWarning, ReferenceUnavailable
+from pipeline.tools import reference
+from pipeline.tools.reference import NotLlvmpipeWarning, ReferenceUnavailable
 
 
 def test_missing_library_raises_reference_unavailable(monkeypatch):
@@ -64,6 +64,7 @@ def test_non_llvmpipe_renderer_warns(monkeypatch):
     assert isinstance(ctx, FakeContext)
 
 
+@pytest.mark.gl
 def test_real_context_is_llvmpipe_and_cached():
     with warnings.catch_warnings():
         warnings.simplefilter("error", NotLlvmpipeWarning)
@@ -73,6 +74,7 @@ def test_real_context_is_llvmpipe_and_cached():
     assert reference.create_context() is ctx
 
 
+@pytest.mark.gl
 def test_real_context_draws_a_triangle():
     ctx = reference.create_context()
     reference.reset_state(ctx)

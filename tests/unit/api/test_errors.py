@@ -1,13 +1,9 @@
-"""Bad input gets a clear exception that names the problem; nothing crashes or writes garbage."""
+"""Bad use of the API gets a pipeline.Error that names the problem; nothing crashes or writes garbage."""
 import numpy as np
 import pytest
 
 import pipeline
 import shaders.color as color
-from pipeline import ShaderCompileError
-from tests.shaders_for_tests import broken
-
-BROKEN_FILE = broken.__file__
 
 
 @pytest.fixture
@@ -100,32 +96,6 @@ def test_render_without_framebuffer(ctx, prog):
 def test_depth_func_names(ctx):
     with pytest.raises(pipeline.Error, match="depth_func"):
         ctx.depth_func = "<<"
-
-
-@pytest.mark.parametrize("fragment, line, reason", [
-    ("fragment_adds_vec3_to_vec4", 10, "vec3 \\+ vec4"),
-    ("fragment_unknown_swizzle", 15, "xyq"),
-])
-def test_shader_compile_error_names_file_and_line(ctx, fragment, line, reason):
-    with pytest.raises(ShaderCompileError, match=reason) as error:
-        ctx.program(vertex_shader=broken.vertex, fragment_shader=getattr(broken, fragment))
-    assert f"{BROKEN_FILE}:{line}:" in str(error.value)
-    assert "Failed in nopython mode" not in str(error.value)
-
-
-def test_link_error_unknown_varying(ctx):
-    with pytest.raises(ShaderCompileError, match="v_normal"):
-        ctx.program(vertex_shader=broken.vertex, fragment_shader=broken.fragment_reads_unknown_varying)
-
-
-def test_missing_annotation(ctx):
-    with pytest.raises(ShaderCompileError, match="v_color.*annotation"):
-        ctx.program(vertex_shader=broken.vertex, fragment_shader=broken.fragment_without_annotation)
-
-
-def test_glsl_source_given_to_emulator(ctx):
-    with pytest.raises(ShaderCompileError, match="Python function"):
-        ctx.program(vertex_shader="#version 330\nvoid main(){}", fragment_shader=color.fragment)
 
 
 def test_failed_draw_leaves_framebuffer_unchanged(ctx, prog):

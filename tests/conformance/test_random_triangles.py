@@ -10,8 +10,9 @@ import moderngl
 import numpy as np
 import pytest
 
-from pipeline.compare import compare_images
-from pipeline.scene import library_program, render_both
+from pipeline.tools.compare import compare_images
+from pipeline.tools.scene import library_program, render_both
+from tests.scenes._scene_helpers import framebuffer
 
 SIZE = (96, 80)
 TRIANGLES = 400
@@ -47,11 +48,7 @@ class Scene:
         self.rows = random_triangles(seed)
 
     def render(self, ctx):
-        fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(SIZE)],
-                              depth_attachment=ctx.depth_renderbuffer(SIZE))
-        fbo.use()
-        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        ctx.enable(moderngl.DEPTH_TEST)
+        fbo = framebuffer(ctx, SIZE, depth_buffer=True, enable=moderngl.DEPTH_TEST)
         prog = library_program(ctx, "clip_space")
         vbo = ctx.buffer(self.rows.tobytes())
         ctx.vertex_array(prog, [(vbo, "4f 3f", "in_pos", "in_color")]).render(moderngl.TRIANGLES)
@@ -66,6 +63,7 @@ def test_generator_covers_the_hard_cases():
         assert stats["inside"] >= TRIANGLES // 16, stats
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("seed", SEEDS)
 def test_random_clip_space_triangles_match_llvmpipe(seed):
     emulator, reference = render_both(Scene(seed))

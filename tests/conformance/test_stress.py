@@ -4,18 +4,16 @@ leaving the framebuffer as it was and the context usable."""
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import pipeline
 import shaders.color as color
-from pipeline import draw, reference
+from pipeline import draw
 from pipeline.glsl import vec3, vec4
-from pipeline.scene import library_program
-
-REPO = Path(__file__).resolve().parent.parent
+from pipeline.tools.scene import library_program
+from tests.helpers import REPO, on_both
 
 MEMORY_PROBE = """
 import json, sys, threading, time, numpy as np, pipeline
@@ -92,12 +90,9 @@ def draw_big(ctx, size=(4096, 4096)):
     return fbo.read(components=4), fbo.read(attachment=-1, components=1, dtype="f4")
 
 
+@pytest.mark.gl
 def test_4096_framebuffer_matches_llvmpipe():
-    emulated = draw_big(pipeline.create_context())
-    ref = reference.create_context()
-    reference.reset_state(ref)
-    with ref:
-        expected = draw_big(ref)
+    emulated, expected = on_both(draw_big)
     assert emulated[0] == expected[0] and emulated[1] == expected[1]
 
 
@@ -145,18 +140,18 @@ def test_interrupt_during_long_draw_restores_framebuffer(monkeypatch):
     before = snapshot(fbo)
     monkeypatch.setattr(draw, "BATCH_TRIANGLES", 1)  # a segment a batch: a "long" draw of 4 batches
     calls = []
-    real = draw._draw_batch
+    real = draw._geometry
 
     def interrupted(*args):
         calls.append(1)
         if len(calls) == 3:
             raise KeyboardInterrupt
-        real(*args)
+        return real(*args)
 
-    monkeypatch.setattr(draw, "_draw_batch", interrupted)
+    monkeypatch.setattr(draw, "_geometry", interrupted)
     with pytest.raises(KeyboardInterrupt):
         vao.render()
     assert len(calls) == 3 and snapshot(fbo) == before
-    monkeypatch.setattr(draw, "_draw_batch", real)
+    monkeypatch.setattr(draw, "_geometry", real)
     vao.render()
     assert snapshot(fbo) != before

@@ -2,7 +2,11 @@
 It measures nothing here: speed is measured by running `python -m benchmarks`, never asserted."""
 import json
 
+import pytest
+
 from benchmarks.__main__ import main
+
+pytestmark = pytest.mark.gl
 
 
 def test_benchmark_harness_runs_and_frames_agree(tmp_path, capsys):

@@ -1,20 +1,19 @@
 """moderngl behaviours the API mirrors, each checked against moderngl itself (the same calls on both)."""
 import moderngl
 import numpy as np
+import pytest
 
-import pipeline
-from pipeline import reference
-from pipeline.scene import library_program
+from pipeline.tools.scene import library_program
+from tests.helpers import on_both
+
+pytestmark = pytest.mark.gl
 
 
-def both(function):
-    """function(ctx) on the emulator and on OpenGL."""
-    emulated = function(pipeline.create_context())
-    ctx = reference.create_context()
-    reference.reset_state(ctx)
-    with ctx:
-        expected = function(ctx)
-    return emulated, expected
+def agree(run):
+    """run(ctx) gives the same result on the emulator as on OpenGL; returns it."""
+    emulated, expected = on_both(run)
+    assert emulated == expected
+    return emulated
 
 
 def triangle_vao(ctx, colour=(1.0, 0.5, 0.25)):
@@ -35,8 +34,8 @@ def test_buffer_write_between_draws_is_seen():
         vbo.write(np.array([[-1, -1, 0, 0, 1, 0], [3, -1, 0, 0, 1, 0], [-1, 3, 0, 0, 1, 0]], "f4").tobytes())
         vao.render()
         return first, fbo.read(components=4)
-    emulated, expected = both(run)
-    assert emulated == expected and emulated[0] != emulated[1]
+    first, second = agree(run)
+    assert first != second
 
 
 def test_viewport_belongs_to_the_framebuffer_and_clear_ignores_it():
@@ -52,8 +51,7 @@ def test_viewport_belongs_to_the_framebuffer_and_clear_ignores_it():
         vao.render()
         big.clear(0.0, 0.0, 1.0, 1.0, viewport=(0, 0, 2, 2))  # a given viewport: scissored
         return tuple(ctx.viewport), small_viewport, big.read(components=4)
-    emulated, expected = both(run)
-    assert emulated == expected
+    agree(run)
 
 
 def test_masks_and_read_options():
@@ -72,8 +70,7 @@ def test_masks_and_read_options():
         vao.render()  # passes; only red and blue written
         return (fbo.read(), fbo.read(components=4, alignment=4), fbo.read(components=1, viewport=(1, 1, 2, 2)),
                 fbo.read(attachment=-1, components=1, dtype="f4"))
-    emulated, expected = both(run)
-    assert emulated == expected
+    agree(run)
 
 
 def test_triangle_strip_and_fan_with_first():
@@ -87,8 +84,7 @@ def test_triangle_strip_and_fan_with_first():
         vao.render(moderngl.TRIANGLE_STRIP, vertices=6, first=2)
         vao.render(moderngl.TRIANGLE_FAN, vertices=5, first=1)
         return fbo.read(components=4)
-    emulated, expected = both(run)
-    assert emulated == expected
+    agree(run)
 
 
 def test_color_mask_takes_effect_at_use_or_clear_as_in_moderngl():
@@ -103,5 +99,4 @@ def test_color_mask_takes_effect_at_use_or_clear_as_in_moderngl():
         fbo.clear(0.5, 0.5, 0.5, 0.5)  # applies it: only red and blue cleared, and from now on drawn
         vao.render()
         return first, fbo.read(components=4)
-    emulated, expected = both(run)
-    assert emulated == expected
+    agree(run)

@@ -3,9 +3,10 @@ whose clip distances are NaN or infinite: draw_pipe_clip.c do_clip_tri)."""
 import numpy as np
 import pytest
 
-import pipeline
-from pipeline import reference
-from pipeline.scene import library_program
+from pipeline.tools.scene import library_program
+from tests.helpers import on_both
+
+pytestmark = pytest.mark.gl
 
 
 def draw(ctx, positions, size=(32, 24)):
@@ -39,9 +40,5 @@ def test_non_finite_and_huge_positions_match_llvmpipe(case, also_clipped):
         other = [list(p) for p in positions]
         other[(vertex + 1) % 3][0] = 3.0
         positions += other
-    emulated = draw(pipeline.create_context(), positions)
-    ref_ctx = reference.create_context()
-    reference.reset_state(ref_ctx)
-    with ref_ctx:
-        expected = draw(ref_ctx, positions)
+    emulated, expected = on_both(lambda ctx: draw(ctx, positions))
     assert np.array_equal(emulated, expected)

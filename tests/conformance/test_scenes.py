@@ -1,17 +1,16 @@
-"""Every scene in tests/scenes/ (files not starting with '_'), drawn on the emulator and on Mesa
-llvmpipe (moderngl, headless EGL), must agree byte for byte: no coverage mismatch, no differing byte.
+"""Every scene in tests/scenes/ (files not starting with '_', which are the scenes' shared helpers and the
+CLI tests' scene), drawn on the emulator and on Mesa llvmpipe (moderngl, headless EGL), must agree byte for
+byte: no coverage mismatch, no differing byte.
 
-There is no skip: without EGL/Mesa, render_both raises pipeline.reference.ReferenceUnavailable and the
+There is no skip: without EGL/Mesa, render_both raises pipeline.tools.reference.ReferenceUnavailable and the
 test fails, saying what to install.
 """
-from pathlib import Path
-
 import pytest
 
-from pipeline.compare import compare_images
-from pipeline.scene import background_of, load_scene, render_both
+from pipeline.tools.compare import compare_images
+from pipeline.tools.scene import background_of, load_scene, render_both
+from tests.helpers import SCENES as SCENES_DIR
 
-SCENES_DIR = Path(__file__).parent / "scenes"
 SCENES = sorted(p for p in SCENES_DIR.glob("*.py") if not p.name.startswith("_"))
 
 # Scenes allowed to differ, with the tightest bound measured and why (documented llvmpipe behaviour the
@@ -34,6 +33,7 @@ def test_scenes_found():
     assert len(SCENES) >= 13, [p.name for p in SCENES]
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
 def test_scene_matches_llvmpipe(path):
     module = load_scene(path)

@@ -3,8 +3,8 @@ llvmpipe on every run; the shrinker and the scene writer work (checked on a plan
 import numpy as np
 import pytest
 
-from pipeline import fuzz
-from pipeline.scene import load_scene, render_both
+from pipeline.tools import fuzz
+from pipeline.tools.scene import load_scene, render_both
 
 
 @pytest.fixture(scope="module")
@@ -12,6 +12,7 @@ def renderers():
     return fuzz.Renderers()
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("seed", [11, 12, 13])
 def test_random_scenes_are_identical(renderers, seed):
     found = {}
@@ -23,6 +24,7 @@ def test_random_scenes_are_identical(renderers, seed):
     assert not found
 
 
+@pytest.mark.gl
 def test_cases_cover_pixels_and_write_depth(renderers):
     covered = depth_written = 0
     for index in range(50):
@@ -60,6 +62,7 @@ def test_shrink_finds_the_one_triangle():
     assert len(minimal.draws) == 1 and len(minimal.draws[0].vertices) == 3
 
 
+@pytest.mark.gl
 def test_written_scene_draws_like_the_case(renderers, tmp_path):
     case = fuzz.random_case(np.random.default_rng([11, 3]))
     path = tmp_path / "fuzz_case.py"

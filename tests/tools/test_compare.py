@@ -5,17 +5,16 @@ import json
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
-from pipeline import compare, scene
+from pipeline.tools import compare, scene
 from pipeline.__main__ import main
+from tests.helpers import REPO, SCENES
 
-SMOKE = Path(__file__).parent / "scenes" / "_cli_smoke.py"
-REPO = Path(__file__).resolve().parent.parent
+SMOKE = SCENES / "_cli_smoke.py"
 
 
 def blank(w=4, h=3, value=(0, 0, 0, 0)):
@@ -125,6 +124,7 @@ def moderngl_as_emulator(monkeypatch):
     )
 
 
+@pytest.mark.gl
 def test_cli_identical(moderngl_as_emulator, tmp_path, capsys):
     rc = main(["compare", str(SMOKE), "--out", str(tmp_path)])
     out = capsys.readouterr().out
@@ -144,6 +144,7 @@ def test_cli_identical(moderngl_as_emulator, tmp_path, capsys):
     assert diff.shape == (32, 32, 3) and not diff.any()
 
 
+@pytest.mark.gl
 def test_cli_json(moderngl_as_emulator, tmp_path, capsys):
     rc = main(["compare", str(SMOKE), "--out", str(tmp_path), "--json"])
     r = json.loads(capsys.readouterr().out)
@@ -165,6 +166,7 @@ def test_cli_different_exits_1(monkeypatch, tmp_path, capsys):
     assert tuple(d[3 - 1 - 1, 2]) == (255, 0, 255)  # flipped: GL row 1 of 3 is image row 1
 
 
+@pytest.mark.gl
 def test_cli_all(moderngl_as_emulator, tmp_path, capsys):
     scenes = tmp_path / "scenes"
     scenes.mkdir()

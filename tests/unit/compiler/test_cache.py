@@ -3,13 +3,12 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
+from tests.helpers import REPO
 
 PROBE = """
 import json, numpy as np, pipeline
-from pipeline import clipping
+from pipeline.geometry import clipping
 import shaders.color as color
 ctx = pipeline.create_context()
 prog = ctx.program(vertex_shader=color.vertex, fragment_shader=color.fragment)
@@ -19,7 +18,8 @@ fbo = ctx.simple_framebuffer((8, 8))
 fbo.use()
 prog["mvp"].write(np.identity(4, dtype="f4"))
 vao.render()
-loops = {"vertex": prog._compiled.run_vertex_shader, "fragment": prog._compiled.run_fragment_stage,
+kernels = prog._kernels["output"]
+loops = {"vertex": kernels.run_vertex_shader, "fragment": kernels.run_fragment_stage,
          "clip": clipping.clip_triangles, "pipeline flags": clipping.through_pipeline}
 print(json.dumps({name: [len(d.stats.cache_hits), len(d.stats.cache_misses)] for name, d in loops.items()}))
 """

@@ -1,0 +1,21 @@
+"""Depth and colour conversions to the framebuffer's formats (z24, unorm8), against values worked out by hand."""
+import numpy as np
+
+from pipeline.fragment import pixel_formats
+
+f32 = np.float32
+
+
+def test_z24_conversion():
+    assert pixel_formats.to_z24(f32(0.0)) == 0
+    assert pixel_formats.to_z24(f32(1.0)) == 0xFFFFFF
+    assert pixel_formats.to_z24(f32(0.5)) == 8388608      # 8388607.5 rounds to even
+    assert pixel_formats.to_z24(f32(-3.0)) == 0 and pixel_formats.to_z24(f32(7.0)) == 0xFFFFFF
+    assert pixel_formats.to_z24(f32("nan")) == 0xFFFFFF  # x86 minps(NaN, 1) is 1 (lp_build_clamp)
+    assert pixel_formats.clear_z24(0.5) == 8388608
+
+
+def test_unorm8_rounding():
+    cases = {0.5: 128, 1.0: 255, 0.0: 0, 2.0: 255, -1.0: 0, 127.5 / 255: 128, 0.1: 26, float("nan"): 0}
+    for value, byte in cases.items():
+        assert pixel_formats.to_unorm8(f32(value)) == byte, value
