@@ -2,10 +2,9 @@
 returns its RGBA bytes; it runs unchanged on the emulator and on a moderngl context."""
 import numpy as np
 
+from pipeline import CULL_FACE, DEPTH_TEST  # moderngl's values: the scenes run on both
 from pipeline.tools.scene import library_program
 from pipeline.transforms import column_major, perspective, scale, translate
-
-DEPTH_TEST, CULL_FACE = 2, 4  # the same values in moderngl and pipeline
 
 
 def uv_sphere(n_lat, n_lon):
