@@ -6,12 +6,13 @@ plans a draw (DrawPlan) and drives its batches through them.
 `draw_triangles` draws; `draw_triangles_timed` draws the same and adds each stage's time to a dict, running
 the timing variants of the fragment loop (kernels.fragment_loop.STAGES) to split its fused stages."""
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .geometry import clipping, primitive_assembly, viewport
-from .geometry.vertex_fetch import DrawError, fetch_attributes, vertex_sequence  # noqa: F401 (re-exported)
+from .geometry.vertex_fetch import fetch_attributes
 from .kernels import fragment_loop
 from .kernels.jit import threads
 
@@ -131,9 +132,9 @@ def draw_triangles_timed(kernels, plan, uniforms, color, depth, state, stage_tim
     with _restored_on_failure(plan, compiled, color, depth):
         for batch in plan:
             start = time.perf_counter()
-            outputs = _vertex_stage(compiled, plan, uniforms[0], batch, state)
+            outputs, outside = _vertex_stage(compiled, plan, uniforms[0], batch, state)
             after_vertex = time.perf_counter()
-            triangles, through_pipeline, window, varyings = _clip_stage(compiled, batch, outputs, state)
+            triangles, through_pipeline, window, varyings = _clip_stage(compiled, batch, outputs, outside, state)
             _add(stage_times, "vertex", after_vertex - start)
             _add(stage_times, "clip", time.perf_counter() - after_vertex)
             cumulative = []
@@ -154,21 +155,17 @@ def _add(stage_times, stage, seconds):
     stage_times[stage] = stage_times.get(stage, 0.0) + seconds
 
 
-class _restored_on_failure:
+@contextmanager
+def _restored_on_failure(plan, compiled, color, depth):
     """Keeps a copy of the framebuffer while a draw of several batches (or a debug draw) runs, and puts it
     back if the draw fails part way."""
-
-    def __init__(self, plan, compiled, color, depth):
-        self.color, self.depth = color, depth
-        self.saved = (color.copy(), depth.copy()) if len(plan) > 1 or compiled.debug else None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, kind, error, trace):
-        if kind is not None and self.saved is not None:
-            self.color[...], self.depth[...] = self.saved
-        return False
+    saved = (color.copy(), depth.copy()) if len(plan) > 1 or compiled.debug else None
+    try:
+        yield
+    except BaseException:
+        if saved is not None:
+            color[...], depth[...] = saved
+        raise
 
 
 def _batches(segments, n_triangles, instances):
@@ -187,17 +184,17 @@ def _batches(segments, n_triangles, instances):
 def _vertex_stage(compiled, plan, vertex_uniforms, batch, state):
     scale, translate = viewport.viewport_transform_constants(state.viewport)
     outputs = VertexOutputs.of(batch, compiled)
-    outputs.outside = compiled.call_vertex_kernel(compiled.run_vertex_shader, batch, plan.attributes,
-                                                  vertex_uniforms, scale, translate, outputs)
-    return outputs
+    outside = compiled.call_vertex_kernel(compiled.run_vertex_shader, batch, plan.attributes, vertex_uniforms,
+                                          scale, translate, outputs)
+    return outputs, outside   # outside: whether some vertex is outside a clip plane
 
 
-def _clip_stage(compiled, batch, outputs, state):
+def _clip_stage(compiled, batch, outputs, outside, state):
     """The batch's triangles after clipping: (triangles, through_pipeline, window, varyings)."""
     n_slots = batch.n_slots
     window = outputs.window
     varyings = outputs.varyings.reshape(n_slots, -1)
-    if not outputs.outside:
+    if not outside:
         return batch.triangles, np.zeros(len(batch.triangles), np.bool_), window, varyings
     # some vertex is outside a clip plane: Mesa's pipeline and the clipper
     scale, translate = viewport.viewport_transform_constants(state.viewport)
@@ -210,7 +207,7 @@ def _clip_stage(compiled, batch, outputs, state):
 
 
 def _geometry(compiled, plan, vertex_uniforms, batch, state):
-    return _clip_stage(compiled, batch, _vertex_stage(compiled, plan, vertex_uniforms, batch, state), state)
+    return _clip_stage(compiled, batch, *_vertex_stage(compiled, plan, vertex_uniforms, batch, state), state)
 
 
 def _shaded_vertices(corners, fetched_ids):

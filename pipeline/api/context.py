@@ -1,9 +1,10 @@
 """moderngl.Context's counterpart: fixed-function state and the factories of the other objects."""
 import numpy as np
 
-from ..draw import DrawError, draw_triangles, draw_triangles_timed
+from ..draw import draw_triangles, draw_triangles_timed
 from ..fragment import depth_test, output_merge
 from ..geometry import culling
+from ..geometry.vertex_fetch import DrawError
 from ..state import PipelineState
 from . import constants
 from .buffer import Buffer

@@ -1,9 +1,9 @@
 """moderngl.VertexArray: a program with the buffers that feed its attributes; render() draws."""
 from dataclasses import dataclass
 
-from ..draw import DrawPlan, vertex_sequence
+from ..draw import DrawPlan
 from ..geometry import primitive_assembly
-from ..geometry.vertex_fetch import BufferFormat, Field, FormatError, parse_format
+from ..geometry.vertex_fetch import BufferFormat, Field, FormatError, parse_format, vertex_sequence
 from .buffer import Buffer
 from .constants import TRIANGLES
 from .errors import Error

@@ -8,7 +8,6 @@ import importlib.util
 import os
 import sys
 from dataclasses import dataclass
-from functools import cached_property
 from pathlib import Path
 
 import numba
@@ -76,13 +75,10 @@ class CompiledProgram:
     run_fragment_stage: object
     debug: bool
 
-    @cached_property
-    def call_vertex_kernel(self):
-        return interface.vertex_kernel(self.program).caller()
-
-    @cached_property
-    def call_fragment_kernel(self):
-        return interface.fragment_kernel(self.program).caller()
+    def __post_init__(self):
+        # the Python functions that call the loops, generated from their declared parameters
+        self.call_vertex_kernel = interface.vertex_kernel(self.program).caller()
+        self.call_fragment_kernel = interface.fragment_kernel(self.program).caller()
 
 
 def _module_source(program, key, variant):

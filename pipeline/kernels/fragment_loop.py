@@ -21,7 +21,7 @@ stops after it (setup: plane equations only; raster: coverage, interpolation and
 shading, the depth test; fragment: the shader, without writes). The drawing variant has no such code.
 """
 from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
-from .interface import check_template, user_name
+from .interface import check_template, component_name, user_name
 from .vertex_loop import uniform_loads
 
 STAGES = ("setup", "raster", "fragment", "output")   # the timed stages of this loop; "output" draws
@@ -178,23 +178,25 @@ def _plane_code(program):
     """Source for each varying component k: its default, its plane setup, its span array and values."""
     code = {"defaults": [], "setup": [], "span_arrays": [], "interpolate": [], "varying_loads": []}
     for k, mode in enumerate(program.interpolation_modes):
+        a0, dadx, dady = component_name("a0", k), component_name("dadx", k), component_name("dady", k)
+        span, value = component_name("span", k), component_name("value", k)
         if mode == FLAT:
-            code["defaults"].append(f"            a{k} = zero")
-            code["setup"].append(f"                        a{k} = varyings[i2, {k}]")
-            code["varying_loads"].append(f"                        v{k} = a{k}")
+            code["defaults"].append(f"            {a0} = zero")
+            code["setup"].append(f"                        {a0} = varyings[i2, {k}]")
+            code["varying_loads"].append(f"                        {value} = {a0}")
             continue
-        code["defaults"].append(f"            a{k} = dx{k} = dy{k} = zero")
+        code["defaults"].append(f"            {a0} = {dadx} = {dady} = zero")
         if mode == SMOOTH:
             corners = ", ".join(f"varyings[{i}, {k}] * window[{i}, 3]" for i in ("i0", "i1", "i2"))
         else:
             assert mode == NOPERSPECTIVE
             corners = ", ".join(f"varyings[{i}, {k}]" for i in ("i0", "i1", "i2"))
-        code["setup"].append(f"                        a{k}, dx{k}, dy{k} = plane({corners}, x0, y0, dx01, dy01, "
+        code["setup"].append(f"                        {a0}, {dadx}, {dady} = plane({corners}, x0, y0, dx01, dy01, "
                              "dx20, dy20)")
-        code["span_arrays"].append(f"        span_v{k} = np.empty(width, np.float32)")
-        code["interpolate"].append(f"                        span_v{k}[i] = evaluate(a{k}, dx{k}, dy{k}, fx, fy)"
+        code["span_arrays"].append(f"        {span} = np.empty(width, np.float32)")
+        code["interpolate"].append(f"                        {span}[i] = evaluate({a0}, {dadx}, {dady}, fx, fy)"
                                    + (" * w" if mode == SMOOTH else ""))
-        code["varying_loads"].append(f"                        v{k} = span_v{k}[i]")
+        code["varying_loads"].append(f"                        {value} = {span}[i]")
     return code
 
 
@@ -216,7 +218,7 @@ def generate(program, interface, variant=DRAW):
         elif v.name == "gl_FrontFacing":
             name = "front_facing"
         else:
-            components = [f"v{offsets[v.name] + c}" for c in range(v.size)]
+            components = [component_name("value", offsets[v.name] + c) for c in range(v.size)]
             inputs.append(f"                        {name} = " + (components[0] if v.type == "float" else
                                                                  f"{v.type}({', '.join(components)})"))
         arguments.append(name)

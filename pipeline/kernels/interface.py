@@ -6,7 +6,10 @@ calls it (generated too, so the call can never drift from the loop).
 Names: every identifier the generated code derives from a shader's interface (its attributes, uniforms,
 inputs) is `user_<kind><index>` and carries no name of the user's; no template identifier starts with
 `user_` (checked by `check_template`). So a uniform called `t`, `width` or `color` cannot meet a loop
-variable of that name."""
+variable of that name. Likewise the names the fragment loop generates per varying component k (its plane,
+span array and value) are `component<k>_<kind>`, a prefix no template uses: generated names cannot meet the
+template's own locals either (bare `dx{k}`, `dy{k}` once did: component 20's dx20, dy20 were the
+triangle's setup deltas, and every later component was interpolated with the clobbered ones)."""
 import re
 from dataclasses import dataclass
 
@@ -21,9 +24,17 @@ def user_name(kind, index):
     return f"{USER_PREFIX}{kind}{index}"
 
 
+COMPONENT_PREFIX = "component"
+
+
+def component_name(kind, k):
+    """The fragment loop's name for varying component k's `kind` (a0, dadx, dady: its plane; span, value)."""
+    return f"{COMPONENT_PREFIX}{k}_{kind}"
+
+
 def check_template(source):
-    """A stage-loop template may not use the names reserved for shader variables."""
-    reserved = sorted(set(re.findall(rf"\b{USER_PREFIX}\w*", source)))
+    """A stage-loop template may not use the names reserved for shader variables and varying components."""
+    reserved = sorted(set(re.findall(rf"\b(?:{USER_PREFIX}|{COMPONENT_PREFIX}\d)\w*", source)))
     assert not reserved, f"a stage-loop template uses the reserved names {reserved}"
     return source
 

@@ -17,11 +17,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..api.constants import CULL_FACE, DEPTH_TEST, TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES
 from ..glsl import flat, noperspective, vec3, vec4
 from .scene import program_pair
 
-DEPTH_TEST, CULL_FACE = 2, 4                    # the same values in moderngl and pipeline
-MODES = {"triangles": 4, "strip": 5, "fan": 6}
+MODES = {"triangles": TRIANGLES, "strip": TRIANGLE_STRIP, "fan": TRIANGLE_FAN}
 DEPTH_FUNCS = ["<", "<=", ">", ">=", "==", "!=", "0", "1"]
 INTERPOLATIONS = ["smooth", "flat", "noperspective"]
 

@@ -42,7 +42,7 @@ textureGradOffset textureProjGrad textureProjGradOffset dFdx dFdy fwidth noise1 
 EndPrimitive""".split())
 
 ATTRIBUTES_PER_PROGRAM = 16   # GL_MAX_VERTEX_ATTRIBS on llvmpipe
-VARYINGS_PER_PROGRAM = 16     # float varyings: beyond 16 components llvmpipe differs (issue 14)
+VARYINGS_PER_PROGRAM = 60     # float varyings, within GL 3.3's 64 components
 
 
 def _testable(name):
@@ -96,8 +96,7 @@ def _programs():
 
 
 def _sources(attributes, varyings, uniforms, branch):
-    """The Python shaders and their GLSL twin: the same arithmetic, in the same order. The carried varyings
-    are flat, so their sum is of exact binary fractions and cannot depend on the order of evaluation."""
+    """The Python shaders and their GLSL twin: the same arithmetic, in the same order."""
     position, floats = attributes[0], attributes[1:]
     carried = varyings[:-1]   # varying k carries an attribute; the last one the vertex shader's uniform sum
     total = varyings[-1]
@@ -109,7 +108,7 @@ def _sources(attributes, varyings, uniforms, branch):
     python = [
         "from pipeline.glsl import *", "", "",
         f"def vertex({position}: vec2, {', '.join(f'{a}: float' for a in floats)}, *, {python_uniforms}) -> "
-        "{" + ", ".join(f'"{v}": flat(float)' for v in carried) + f', "{total}": float' + "}:",
+        "{" + ", ".join(f'"{v}": float' for v in varyings) + "}:",
         f"    return (vec4({position}, 0.0, 1.0), "
         + "".join(f"{floats[k % len(floats)]} + {k * 0.0078125}, " for k in range(len(carried)))
         + f"{total_value})", "", "",
@@ -122,13 +121,11 @@ def _sources(attributes, varyings, uniforms, branch):
     python += [f"    return vec4(r, ({uniform_sum}) * 0.5, {total} * 0.5, 1.0)", ""]
     glsl_uniforms = "".join(f"uniform float {u};\n" for u in uniforms)
     vertex_glsl = ("#version 330\n" + f"in vec2 {position};\n" + "".join(f"in float {a};\n" for a in floats)
-                   + glsl_uniforms + "".join(f"flat out float {v};\n" for v in carried) + f"out float {total};\n"
-                   + "void main() {\n"
+                   + glsl_uniforms + "".join(f"out float {v};\n" for v in varyings) + "void main() {\n"
                    + f"    gl_Position = vec4({position}, 0.0, 1.0);\n"
                    + "".join(f"    {v} = {floats[k % len(floats)]} + {k * 0.0078125};\n" for k, v in enumerate(carried))
                    + f"    {total} = {total_value};\n}}\n")
-    fragment_glsl = ("#version 330\n" + glsl_uniforms + "".join(f"flat in float {v};\n" for v in carried)
-                     + f"in float {total};\n"
+    fragment_glsl = ("#version 330\n" + glsl_uniforms + "".join(f"in float {v};\n" for v in varyings)
                      + "out vec4 f_color;\nvoid main() {\n"
                      + f"    float r = ({carried_sum}) * 0.03125 + gl_FragCoord.x * 0.001953125;\n"
                      + (f"    if ({carried[0]} > 0.25) r = r * 0.5;\n" if branch else "")
