@@ -111,6 +111,9 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW):
         source = _module_source(program, key + "-debug", variant)
         source = source.replace("@kernel\n", "").replace("@parallel_kernel\n", "")
         exec(compile(source, f"<debug {name}>", "exec"), namespace)
+        for helper, value in list(namespace.items()):  # the stage functions as Python too: a compiled one
+            if isinstance(value, numba.core.registry.CPUDispatcher):  # returns float32 as a Python float
+                namespace[helper] = value.py_func
         return CompiledProgram(program, namespace["run_vertex_shader"], namespace["run_fragment_stage"], True)
     if key not in _registry:
         _registry[key] = (transform(program.vertex.function, "vertex", f"pipeline_shaders_{key}_vertex"),

@@ -1,5 +1,6 @@
 """A shader's source rewritten for Numba, with GLSL's semantics: float literals become float32 and `float(x)`
-float32(x); in a fragment shader `discard()` becomes `return vec4(0.0), False` and every `return c`
+float32(x); sums and products of four terms or more are regrouped as Mesa's GLSL compiler regroups them
+(reassociate.py); in a fragment shader `discard()` becomes `return vec4(0.0), False` and every `return c`
 `return c, True`. Helper functions of the shader's file are rewritten too, and compiled with it. Line
 numbers are kept, so errors point into the user's file.
 
@@ -22,6 +23,7 @@ from ..shading.qualifiers import Discard
 from ..shading.types import vec4
 from .errors import ShaderCompileError, located
 from .interface import source_tree
+from .reassociate import rebalance
 
 
 def _names_in(namespace, functions):
@@ -177,7 +179,7 @@ def _refuse_undefined_names(function, kind, namespace):
 
 
 def _compile(function, kind, namespace, float32_name, vec4_name):
-    tree = _Float32Literals(float32_name).visit(source_tree(function))
+    tree = _Float32Literals(float32_name).visit(rebalance(source_tree(function)))
     arguments = tree.body[0].args
     arguments.args += arguments.kwonlyargs  # uniforms: positional after the inputs (Numba binds keyword-only
     arguments.kwonlyargs, arguments.kw_defaults = [], []  # parameters unreliably)
@@ -189,10 +191,31 @@ def _compile(function, kind, namespace, float32_name, vec4_name):
     return numba.njit(error_model="numpy")(local[function.__name__])
 
 
+def _regrouped(function):
+    """The function as plain Python with its sums and products grouped as Mesa groups them: itself when that
+    changes nothing in it or the helpers it calls, else copies compiled from the regrouped source (same
+    file and lines, so a debugger still stops in the user's file). A closure is kept as written."""
+    helpers = module_helpers(function)
+    trees, changed = {}, False
+    for called in _reachable(function, helpers):
+        tree = source_tree(called)
+        before = ast.dump(tree)
+        trees[called] = rebalance(tree)
+        changed |= ast.dump(trees[called]) != before
+    if not changed or function.__code__.co_freevars:
+        return function
+    namespace = dict(function.__globals__)
+    for called, tree in trees.items():
+        local = {}
+        exec(compile(ast.fix_missing_locations(tree), called.__code__.co_filename, "exec"), namespace, local)
+        namespace[called.__name__] = local[called.__name__]
+    return namespace[function.__name__]
+
+
 def python_shader(interface):
     """The shader as plain Python (debug mode), with the calling convention of the transformed one:
     inputs then uniforms by position, and a fragment shader returning (colour, alive)."""
-    function = interface.function
+    function = _regrouped(interface.function)
     n_inputs = len(interface.inputs)
     names = [v.name for v in interface.uniforms]
 

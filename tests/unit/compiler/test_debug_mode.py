@@ -49,3 +49,13 @@ def test_debug_mode_calls_the_users_function(monkeypatch):
     monkeypatch.setitem(globals(), "fragment", spy)
     render(pipeline.create_context(debug=True))
     assert calls and all(isinstance(c, vec4) for c in calls)
+
+
+def test_debug_mode_groups_sums_as_compiled():
+    """Sums of four terms or more are regrouped as Mesa does (compiler/reassociate.py) in debug mode too."""
+    from pipeline.tools.scene import load_scene
+    from tests.helpers import SCENES
+    scene = load_scene(SCENES / "reduction_order.py")
+    compiled = scene.render(pipeline.create_context()).read(components=4)
+    debugged = scene.render(pipeline.create_context(debug=True)).read(components=4)
+    assert debugged == compiled
