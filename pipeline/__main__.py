@@ -2,7 +2,7 @@
 
 Each subcommand lives in its own module exposing
 ``configure_parser(argparse.ArgumentParser)`` and ``run(args) -> int`` (the
-exit status). To add one (fuzz, bench, ...), add it to SUBCOMMANDS.
+exit status); its docstring is its --help. To add one, add it to SUBCOMMANDS.
 """
 
 from __future__ import annotations
@@ -24,7 +24,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, (module_name, help_text) in SUBCOMMANDS.items():
         module = importlib.import_module(module_name)
-        p = sub.add_parser(name, help=help_text)
+        p = sub.add_parser(name, help=help_text, description=module.__doc__,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
         module.configure_parser(p)
         p.set_defaults(_run=module.run)
     return parser

@@ -10,7 +10,6 @@ compared byte for byte. A case that differs is shrunk to a minimal one and writt
 """
 from __future__ import annotations
 
-import argparse
 import json
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
@@ -327,8 +326,6 @@ def fuzz(cases, seed, out_dir=None, progress=True, shrink_budget=400):
 
 
 def configure_parser(p):
-    p.description = __doc__
-    p.formatter_class = argparse.RawDescriptionHelpFormatter
     p.add_argument("--cases", type=int, default=1000, help="number of random scenes (default 1000)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first case (default 0)")
     p.add_argument("--out", default="fuzz_output", help="where minimal failing scenes go (default fuzz_output/)")

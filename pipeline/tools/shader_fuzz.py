@@ -168,8 +168,6 @@ def _draw(ctx, program, vertices):
 
 def run_cases(programs, seed, folder, progress=True):
     """Draw or refuse each case in this process; returns the counts and the differing or mis-handled cases."""
-    import importlib.util
-
     from tqdm import tqdm
 
     import pipeline
@@ -227,8 +225,6 @@ def _load(path, name):
 
 
 def configure_parser(p):
-    p.description = __doc__
-    p.formatter_class = argparse.RawDescriptionHelpFormatter
     p.add_argument("--programs", type=int, default=200, help="random programs per pass (default 200)")
     p.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     p.add_argument("--out", default="fuzz_shaders_output", help="where the programs are written")
