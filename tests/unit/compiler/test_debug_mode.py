@@ -1,9 +1,12 @@
 """debug=True runs the shaders and the stage loops as plain Python: the same bytes as the compiled
 pipeline (and so as llvmpipe), slowly, with the user's own functions on the stack."""
 import numpy as np
+import pytest
 
 import pipeline
 from pipeline.glsl import discard, vec3, vec4
+from pipeline.tools.scene import load_scene
+from tests.helpers import SCENES
 
 
 
@@ -51,11 +54,12 @@ def test_debug_mode_calls_the_users_function(monkeypatch):
     assert calls and all(isinstance(c, vec4) for c in calls)
 
 
-def test_debug_mode_groups_sums_as_compiled():
-    """Sums of four terms or more are regrouped as Mesa does (compiler/reassociate.py) in debug mode too."""
-    from pipeline.tools.scene import load_scene
-    from tests.helpers import SCENES
-    scene = load_scene(SCENES / "reduction_order.py")
+@pytest.mark.parametrize("name", ["reduction_order", "varyings", "lit_spheres", "perspective_plane",
+                                  "discard_fragcoord"])
+def test_debug_mode_draws_scenes_as_compiled(name):
+    """Scenes whose bytes are llvmpipe's when compiled (tests/conformance/test_scenes.py) draw the same in
+    debug mode: sums grouped as Mesa groups them (compiler/reassociate.py), interpolation in float32."""
+    scene = load_scene(SCENES / f"{name}.py")
     compiled = scene.render(pipeline.create_context()).read(components=4)
     debugged = scene.render(pipeline.create_context(debug=True)).read(components=4)
     assert debugged == compiled
