@@ -12,6 +12,7 @@ from numba.core.typing.templates import (AbstractTemplate, AttributeTemplate, in
                                          signature)
 from numba.extending import NativeValue, box, models, register_model, typeof_impl, unbox
 
+from ..kernels import jit  # noqa: F401  (before anything compiles: process-unique function names)
 from .types import _MATS, _VECS, _Value, _ctor_plan, _swizzle, mat2, mat3, mat4, vec2, vec3, vec4
 
 # ---------------------------------------------------------------------------

@@ -124,11 +124,11 @@ def random_case(rng, name):
     if rng.random() < 0.4:   # a branch over a temporary
         name_, kind = next(iter(temporaries.items()))
         condition, value = expressions.make("float", 2), expressions.make(kind, 2)
-        body += [f"    if {condition} > 0.5:", f"        {name_} = {value}"]
+        body.append(f"    if {condition} > 0.5:\n        {name_} = {value}")   # one statement
         glsl_body.append(f"    if ({condition} > 0.5) {name_} = {value};")
     if rng.random() < 0.2:
         condition = expressions.make("float", 1)
-        body += [f"    if {condition} > 0.75:", "        discard()"]
+        body.append(f"    if {condition} > 0.75:\n        discard()")
         glsl_body.append(f"    if ({condition} > 0.75) discard;")
     colour = expressions.make("vec3", 2)
     if helper or broken == "recursion":
@@ -139,7 +139,7 @@ def random_case(rng, name):
                      "undefined name": "    t_bad = v_a * undefined_value", "import": "    import math"}[broken]
         body.insert(int(rng.integers(len(body) + 1)), statement)
     body.append(f"    return vec4(clamp({colour}, 0.0, 1.0), 1.0)")
-    python += body + [""]
+    python = "\n".join(python + body + [""]).split("\n")
     if broken is not None:
         marker = {"recursion": "shade(x * 0.5, y)"}.get(broken, "t_bad" if broken != "import" else "import math")
         broken_line = next(i + 1 for i, line in enumerate(python) if marker in line)
