@@ -12,8 +12,8 @@ def run_time():
     return field(metadata={"kernel_key": False})
 
 
-def kernel_key():
-    """A field the kernels are specialized on: each value has its own compiled loop."""
+def specialized():
+    """A field the kernels are specialized on: each value has its own compiled loop (none yet)."""
     return field(metadata={"kernel_key": True})
 
 

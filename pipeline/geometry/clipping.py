@@ -9,7 +9,7 @@ coordinates Mesa computes with separately rounded C arithmetic (see viewport.py)
 """
 import numpy as np
 from ..kernels.jit import kernel
-from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
+from ..shading.qualifiers import FLAT, NOPERSPECTIVE
 from .viewport import window_of_clipped_vertex
 
 MAX_POLYGON = 3 + 6  # each plane adds at most one vertex to a convex polygon

@@ -111,7 +111,7 @@ def random_case(rng, name):
         inner = _Expressions(rng, {}, (("y", "x.x", "x.z"), ("x", "x.zyx")))
         value = inner.make("vec3", 2)
         if broken == "recursion":
-            value = f"shade(x * 0.5, y)"
+            value = "shade(x * 0.5, y)"
         python += ["def shade(x: vec3, y: float) -> vec3:", f"    return {value}", "", ""]
         glsl_helpers.append(f"vec3 shade(vec3 x, float y) {{ return {value}; }}")
     python.append("def fragment(v_a: vec3, v_b: float, *, u_s: float, u_v: vec3) -> vec4:")
