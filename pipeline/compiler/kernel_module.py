@@ -14,7 +14,8 @@ import numba
 
 from ..kernels import fragment_loop, interface, vertex_loop
 from .errors import ShaderCompileError, explain
-from .transform import check_source, python_shader, transform
+from . import typecheck
+from .transform import python_shader, transform
 
 PACKAGE = Path(__file__).resolve().parent.parent
 CACHE_DIR = Path(os.environ.get("PIPELINE_CACHE_DIR", PACKAGE.parent / ".cache"))
@@ -98,8 +99,8 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW):
     """The program's stage loops: compiled and cached, or (debug) plain Python running the shaders as
     written, so that a debugger can step through them. `variant` picks a stage-timing variant of the
     fragment loop (kernels.fragment_loop.STAGES)."""
-    check_source(program.vertex)
-    check_source(program.fragment)
+    vertex_types, fragment_types = (typecheck.check(program.vertex, debug),
+                                    typecheck.check(program.fragment, debug))
     key = hashlib.sha256("\n".join([
         _FINGERPRINT, _file_digest(program.vertex.function), program.vertex.function.__qualname__,
         _file_digest(program.fragment.function), program.fragment.function.__qualname__, variant,
@@ -116,8 +117,10 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW):
                 namespace[helper] = value.py_func
         return CompiledProgram(program, namespace["run_vertex_shader"], namespace["run_fragment_stage"], True)
     if key not in _registry:
-        _registry[key] = (transform(program.vertex.function, "vertex", f"pipeline_shaders_{key}_vertex"),
-                          transform(program.fragment.function, "fragment", f"pipeline_shaders_{key}_fragment"))
+        _registry[key] = (transform(program.vertex.function, "vertex", f"pipeline_shaders_{key}_vertex",
+                                    vertex_types.conversions),
+                          transform(program.fragment.function, "fragment", f"pipeline_shaders_{key}_fragment",
+                                    fragment_types.conversions))
     module_name = f"pipeline_kernels.{name}"
     module = sys.modules.get(module_name)
     if module is None:

@@ -1,4 +1,5 @@
-"""A shader's source rewritten for Numba, with GLSL's semantics: float literals become float32 and `float(x)`
+"""A shader's source rewritten for Numba, with GLSL's semantics: the int expressions GLSL converts to float
+(typecheck.py) become float32(i), float literals float32 and `float(x)`
 float32(x); sums and products of four terms or more are regrouped as Mesa's GLSL compiler regroups them
 (reassociate.py); in a fragment shader `discard()` becomes `return vec4(0.0), False` and every `return c`
 `return c, True`. Helper functions of the shader's file are rewritten too, and compiled with it. Line
@@ -12,7 +13,6 @@ derives from the program's contents: a cached kernel that inlines them rebuilds 
 importing that module by name (numba/core/environment.py _rebuild_env), so the name must not depend on
 where the user's file was, or on whether its module is in sys.modules at all."""
 import ast
-import builtins
 import sys
 import types
 
@@ -21,9 +21,9 @@ import numpy as np
 
 from ..shading.qualifiers import Discard
 from ..shading.types import vec4
-from .errors import ShaderCompileError, located
-from .interface import source_tree
+from .interface import module_helpers, reachable, source_tree
 from .reassociate import rebalance
+from .typecheck import position
 
 
 def _names_in(namespace, functions):
@@ -60,6 +60,19 @@ class _Float32Literals(ast.NodeTransformer):
         return node
 
 
+class _IntToFloat(ast.NodeTransformer):
+    """GLSL's implicit int -> float conversions (found by typecheck.py) made explicit: i -> float32(i)."""
+
+    def __init__(self, float32_name, conversions):
+        self.float32_name, self.conversions = float32_name, conversions
+
+    def visit(self, node):
+        node = super().visit(node)
+        if isinstance(node, ast.expr) and hasattr(node, "end_col_offset") and position(node) in self.conversions:
+            return ast.copy_location(ast.Call(ast.Name(self.float32_name, ast.Load()), [node], []), node)
+        return node
+
+
 class _DiscardToReturn(ast.NodeTransformer):
     """Fragment shaders: `discard()` -> `return vec4(0.0), False`; `return c` -> `return c, True`."""
 
@@ -88,57 +101,10 @@ class _DiscardToReturn(ast.NodeTransformer):
         return ast.copy_location(ast.Return(ast.Tuple([value, ast.Constant(True)], ast.Load())), node)
 
 
-def module_helpers(function):
-    """Plain functions of the shader's own file that it may call: they are compiled alongside it."""
-    filename = function.__code__.co_filename
-    return {name: value for name, value in function.__globals__.items()
-            if isinstance(value, types.FunctionType) and value is not function
-            and value.__code__.co_filename == filename}
-
-
-def check_source(interface):
-    """What GLSL forbids and Numba would compile wrongly or report without a line: recursion, and names
-    defined nowhere, in the shader and the helpers it calls."""
-    refuse_recursion(interface)
-    helpers = module_helpers(interface.function)
-    for called in _reachable(interface.function, helpers):
-        kind = interface.kind if called is interface.function else "helper"
-        _refuse_undefined_names(called, kind, called.__globals__)
-
-
-def refuse_recursion(interface):
-    """GLSL forbids recursion, even static (GLSL 3.30 section 6.1: no cycle in the static call graph). Numba
-    compiles some recursion, but a call into another overload of a function still being compiled becomes a
-    call through a `.numba.unresolved$...` pointer that only the compiling process fills in
-    (numba/core/codegen.py RuntimeLinker): the on-disk cache keeps the code and not the pointer, so a warm
-    start called address 0 (issue 13). So a cycle among the shader and its helpers is a compile error."""
-    functions = {name: value for name, value in interface.function.__globals__.items()
-                 if value is interface.function}
-    functions.update(module_helpers(interface.function))
-    path, done = [interface.function], set()
-
-    def visit(function):
-        calls = [(functions[node.func.id], node.lineno) for node in ast.walk(source_tree(function))
-                 if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in functions]
-        for callee, line in calls:
-            if callee in done:
-                continue
-            if callee in path:
-                cycle = [f.__name__ for f in path[path.index(callee):]] + [callee.__name__]
-                kind = interface.kind if function is interface.function else "helper"
-                raise ShaderCompileError(located(function, line, kind, "recursion is not allowed in a shader "
-                                                 f"({' -> '.join(cycle)})"))
-            path.append(callee)
-            visit(callee)
-            path.pop()
-        done.add(function)
-
-    visit(interface.function)
-
-
-def transform(function, kind, module_name):
+def transform(function, kind, module_name, conversions):
     """The shader rewritten for compilation (see the module docstring), as a Numba dispatcher whose globals
-    are the module `module_name`: a copy of the shader's module with its helpers compiled."""
+    are the module `module_name`: a copy of the shader's module with its helpers compiled. `conversions` are
+    the positions of the int expressions GLSL converts to float (typecheck.ShaderTypes.conversions)."""
     helpers = module_helpers(function)
     module = types.ModuleType(module_name)
     namespace = module.__dict__
@@ -148,38 +114,13 @@ def transform(function, kind, module_name):
     namespace.update({float32_name: np.float32, vec4_name: vec4})
     sys.modules[module_name] = module
     for name, helper in helpers.items():
-        namespace[name] = _compile(helper, "helper", namespace, float32_name, vec4_name)
-    return _compile(function, kind, namespace, float32_name, vec4_name)
+        namespace[name] = _compile(helper, "helper", namespace, float32_name, vec4_name, conversions)
+    return _compile(function, kind, namespace, float32_name, vec4_name, conversions)
 
 
-def _reachable(function, helpers):
-    """The function and the helpers it calls, directly or not."""
-    found, pending = [], [function]
-    while pending:
-        current = pending.pop()
-        if current not in found:
-            found.append(current)
-            pending += [helpers[n.func.id] for n in ast.walk(source_tree(current))
-                        if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id in helpers]
-    return found
-
-
-def _refuse_undefined_names(function, kind, namespace):
-    """A name the function reads that is neither its own, nor its module's, nor a Python built-in: reported
-    here with its line (Numba's NameError has none)."""
-    tree = source_tree(function)
-    own = {a.arg for node in ast.walk(tree) if isinstance(node, ast.arguments)
-           for a in node.args + node.kwonlyargs + node.posonlyargs}
-    own |= {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and not isinstance(n.ctx, ast.Load)}
-    own |= set(function.__code__.co_freevars)
-    for node in ast.walk(tree):
-        if (isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load) and node.id not in own
-                and node.id not in namespace and not hasattr(builtins, node.id)):
-            raise ShaderCompileError(located(function, node.lineno, kind, f"name {node.id!r} is not defined"))
-
-
-def _compile(function, kind, namespace, float32_name, vec4_name):
-    tree = _Float32Literals(float32_name).visit(rebalance(source_tree(function)))
+def _compile(function, kind, namespace, float32_name, vec4_name, conversions):
+    tree = _IntToFloat(float32_name, conversions).visit(source_tree(function))
+    tree = _Float32Literals(float32_name).visit(rebalance(tree))
     arguments = tree.body[0].args
     arguments.args += arguments.kwonlyargs  # uniforms: positional after the inputs (Numba binds keyword-only
     arguments.kwonlyargs, arguments.kw_defaults = [], []  # parameters unreliably)
@@ -197,7 +138,7 @@ def _regrouped(function):
     file and lines, so a debugger still stops in the user's file). A closure is kept as written."""
     helpers = module_helpers(function)
     trees, changed = {}, False
-    for called in _reachable(function, helpers):
+    for called in reachable(function, helpers):
         tree = source_tree(called)
         before = ast.dump(tree)
         trees[called] = rebalance(tree)

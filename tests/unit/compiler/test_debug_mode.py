@@ -43,11 +43,10 @@ def test_debug_mode_matches_compiled():
 
 def test_debug_mode_calls_the_users_function(monkeypatch):
     calls = []
-    original = fragment
 
     def spy(v_color: vec3, gl_FragCoord: vec4) -> vec4:
-        calls.append(gl_FragCoord)
-        return original(v_color, gl_FragCoord)
+        calls.append(gl_FragCoord)   # not shader code: let through in debug mode only
+        return vec4(v_color, 1.0)
 
     monkeypatch.setitem(globals(), "fragment", spy)
     render(pipeline.create_context(debug=True))

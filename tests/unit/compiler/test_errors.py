@@ -16,7 +16,7 @@ def ctx():
 
 
 REFUSED_IN_THE_SOURCE = [
-    ("fragment_imports_math", 27, "unsupported opcode \\(IMPORT_NAME\\)"),
+    ("fragment_imports_math", 27, "import: a shader cannot import"),
     ("fragment_reads_undefined_name", 32, "name 'undefined_name' is not defined"),
     ("fragment_calls_recursive_helper", 36, "recursion is not allowed in a shader \\(halve -> halve\\)"),
     ("fragment_calls_mutually_recursive_helpers", 44,
@@ -24,9 +24,8 @@ REFUSED_IN_THE_SOURCE = [
 ]
 
 
-# debug mode runs shaders as plain Python, where `import` is legal; the other mistakes are refused there too
-@pytest.mark.parametrize("fragment, line, reason, debug", [case + (False,) for case in REFUSED_IN_THE_SOURCE]
-                         + [case + (True,) for case in REFUSED_IN_THE_SOURCE[1:]])
+@pytest.mark.parametrize("debug", [False, True], ids=["compiled", "debug"])
+@pytest.mark.parametrize("fragment, line, reason", REFUSED_IN_THE_SOURCE)
 def test_refused_with_file_and_line(fragment, line, reason, debug):
     """Mistakes Numba reports without a line, or (recursion) compiles into a kernel that its cache cannot
     restore (issue 13)."""

@@ -1,0 +1,729 @@
+"""The shader's types, worked out from its source before Numba sees it: the type of every expression and
+local variable, the helpers it calls (typed once per list of argument types, as GLSL overloads them), and
+the places where GLSL converts an int to a float. Whatever is not GLSL is refused here, with the file and
+line: Python constructs with no GLSL meaning, a variable that changes type, a value of the wrong type
+returned, a vertex shader returning more or fewer values than it declares.
+
+Both pipelines read the result: the compiler (transform.py) makes GLSL's implicit conversions explicit, and
+the translator (glsl_writer.py) declares each variable with its type."""
+import ast
+import builtins
+import inspect
+import numbers
+import types as python_types
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..shading import types as shading_types
+from ..shading.qualifiers import Qualified, discard
+from .builtins import BY_OBJECT, FLOAT_TYPES, MATRIX_TYPES, is_reserved
+from .errors import ShaderCompileError, located
+from .interface import module_helpers, source_tree
+
+VECTOR_TYPES = ("vec2", "vec3", "vec4")
+_CONSTRUCTORS = {id(cls): name for name, cls in shading_types.TYPES.items() if name not in ("float", "int")}
+_CONVERSIONS = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int"}
+_OPERATORS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.FloorDiv: "//", ast.Mod: "%",
+              ast.Pow: "**", ast.MatMult: "@", ast.BitAnd: "&", ast.BitOr: "|", ast.BitXor: "^",
+              ast.LShift: "<<", ast.RShift: ">>"}
+_COMPARISONS = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==", ast.NotEq: "!="}
+
+# Python constructs with no GLSL meaning, and what to write instead.
+_REFUSED = {
+    ast.Import: "import: a shader cannot import; the dialect's names come from `from pipeline.glsl import *` "
+                "at the top of the file",
+    ast.ImportFrom: "import: a shader cannot import; the dialect's names come from `from pipeline.glsl import *` "
+                    "at the top of the file",
+    ast.List: "a list: use a vector (vec2, vec3, vec4)",
+    ast.Dict: "a dict: use separate variables",
+    ast.Set: "a set: use separate variables",
+    ast.ListComp: "a comprehension: use a for loop",
+    ast.SetComp: "a comprehension: use a for loop",
+    ast.DictComp: "a comprehension: use a for loop",
+    ast.GeneratorExp: "a generator: use a for loop",
+    ast.Yield: "yield: a shader returns one value",
+    ast.YieldFrom: "yield: a shader returns one value",
+    ast.Lambda: "lambda: define a helper function at the top level of the file",
+    ast.Try: "try: GLSL has no exceptions",
+    ast.Raise: "raise: GLSL has no exceptions (a fragment shader can discard(); raise runs in debug mode only)",
+    ast.Assert: "assert: GLSL has no exceptions (assert runs in debug mode only)",
+    ast.With: "with: GLSL has no context managers",
+    ast.Global: "global: a shader cannot change module variables; pass them as uniforms",
+    ast.Nonlocal: "nonlocal: a shader cannot change outer variables",
+    ast.Delete: "del: GLSL variables live to the end of their function",
+    ast.ClassDef: "a class inside a shader: define types at the top level of the file",
+    ast.FunctionDef: "a function inside a shader: define helpers at the top level of the file",
+    ast.AsyncFunctionDef: "async: GLSL has no coroutines",
+    ast.Await: "await: GLSL has no coroutines",
+    ast.JoinedStr: "an f-string: GLSL has no strings",
+    ast.Starred: "*unpacking: pass each argument",
+    ast.NamedExpr: "the := operator: assign in a statement of its own",
+    ast.Slice: "a slice: use a swizzle (v.xy) or index one component",
+    ast.Match: "match: use if / elif / else",
+}
+
+
+@dataclass
+class FunctionTypes:
+    """One function typed for one list of argument types."""
+    function: python_types.FunctionType
+    kind: str                                   # "vertex", "fragment" or "helper"
+    tree: ast.FunctionDef
+    parameters: list                            # [(name, type)]
+    returns: object = None                      # a type name; a tuple of them (vertex); None for void
+    variables: dict = field(default_factory=dict)   # local name -> type, in order of first assignment
+    expressions: dict = field(default_factory=dict)  # id(ast node) -> type
+    converted: set = field(default_factory=set)      # positions of the int expressions GLSL converts to float
+    calls: dict = field(default_factory=dict)        # id(ast.Call) -> FunctionTypes of the helper called
+    first_assignment: dict = field(default_factory=dict)  # local name -> the statement that first assigns it
+
+    def type_of(self, node):
+        return self.expressions[id(node)]
+
+
+def position(node):
+    """Where an expression is in its file: the key that finds it again in another parse of the source."""
+    return node.lineno, node.col_offset, node.end_lineno, node.end_col_offset
+
+
+@dataclass
+class ShaderTypes:
+    shader: FunctionTypes
+    helpers: list                               # FunctionTypes of every helper instance, callees first
+
+    @property
+    def conversions(self):
+        """Positions of the int expressions converted to float, in the shader and its helpers (all in one file;
+        converting a value that is already a float changes nothing, so one set serves every instance)."""
+        return set().union(self.shader.converted, *(helper.converted for helper in self.helpers))
+
+
+def check(interface, debug=False):
+    """The types of a shader (a compiler.interface.ShaderInterface) and of the helpers it calls. In debug mode
+    a call made as a statement of its own that is not shader code (`seen.append(gl_FragCoord)`,
+    `breakpoint()`), `assert` and `raise` are let through untyped: they run as Python and cannot change the
+    picture."""
+    refuse_recursion(interface)
+    refuse_reserved_names(interface)
+    helpers = module_helpers(interface.function)
+    parameters = [(v.name, v.type) for v in interface.inputs + interface.uniforms]
+    program = _Program(helpers, debug)
+    shader = _Checker(program, interface.function, interface.kind, parameters, interface).run()
+    return ShaderTypes(shader, program.order)
+
+
+def refuse_reserved_names(interface):
+    """Attributes, uniforms and varyings keep their names in GLSL (moderngl finds them by name), so a name
+    GLSL reserves is refused in both pipelines."""
+    where = f"{interface.kind} shader {interface.function.__qualname__} ({interface.location})"
+    for variable in interface.attributes + interface.uniforms + interface.outputs:
+        if is_reserved(variable.name):
+            raise ShaderCompileError(f"{where}: {variable.name!r} is reserved in GLSL 3.30 (a keyword, a built-in's "
+                                     "name, or a name starting with gl_ or containing __): rename it")
+
+
+def refuse_recursion(interface):
+    """GLSL forbids recursion, even static (GLSL 3.30 section 6.1: no cycle in the static call graph). Numba
+    compiles some recursion, but a call into another overload of a function still being compiled becomes a
+    call through a `.numba.unresolved$...` pointer that only the compiling process fills in
+    (numba/core/codegen.py RuntimeLinker): the on-disk cache keeps the code and not the pointer, so a warm
+    start called address 0 (issue 13). So a cycle among the shader and its helpers is a compile error."""
+    functions = {name: value for name, value in interface.function.__globals__.items()
+                 if value is interface.function}
+    functions.update(module_helpers(interface.function))
+    path, done = [interface.function], set()
+
+    def visit(function):
+        calls = [(functions[node.func.id], node.lineno) for node in ast.walk(source_tree(function))
+                 if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in functions]
+        for callee, line in calls:
+            if callee in done:
+                continue
+            if callee in path:
+                cycle = [f.__name__ for f in path[path.index(callee):]] + [callee.__name__]
+                kind = interface.kind if function is interface.function else "helper"
+                raise ShaderCompileError(located(function, line, kind, "recursion is not allowed in a shader "
+                                                 f"({' -> '.join(cycle)})"))
+            path.append(callee)
+            visit(callee)
+            path.pop()
+        done.add(function)
+
+    visit(interface.function)
+
+
+class _Program:
+    def __init__(self, helpers, debug):
+        self.helpers, self.debug = helpers, debug
+        self.instances = {}                     # (function, argument types) -> FunctionTypes
+        self.order = []
+
+    def instance(self, function, argument_types, caller, line):
+        tree = source_tree(function).body[0]
+        annotations = _annotations(function)
+        parameters = [(a.arg, _annotation_type(annotations.get(a.arg)) or given)
+                      for a, given in zip(tree.args.args, argument_types)]
+        key = (function, tuple(parameters))
+        if key not in self.instances:
+            names = [a.arg for a in tree.args.args]
+            if tree.args.kwonlyargs or tree.args.vararg or tree.args.kwarg or tree.args.defaults:
+                raise caller.error(line, f"helper {function.__name__}: parameters with defaults, keyword-only "
+                                         "parameters, *args and **kwargs have no GLSL meaning")
+            if len(names) != len(argument_types):
+                raise caller.error(line, f"{function.__name__} takes {len(names)} arguments, given "
+                                         f"{len(argument_types)}")
+            for (name, declared), given in zip(parameters, argument_types):
+                if declared != given and not (declared == "float" and given == "int"):
+                    raise caller.error(line, f"{function.__name__}'s parameter {name} is {declared}, given {given}")
+            self.instances[key] = _Checker(self, function, "helper", parameters).run()
+            self.order.append(self.instances[key])
+        return self.instances[key]
+
+
+def _annotations(function):
+    try:
+        return inspect.get_annotations(function, eval_str=True)
+    except Exception:
+        return {}
+
+
+def _annotation_type(annotation):
+    if not isinstance(annotation, type):
+        return None
+    if annotation in _CONVERSIONS:
+        return _CONVERSIONS[annotation]
+    for name, cls in shading_types.TYPES.items():
+        if annotation is cls:
+            return name
+    return None
+
+
+def _value_type(value):
+    """The shader type of a module constant, or None if it is not one."""
+    if isinstance(value, (bool, np.bool_)):
+        return "bool"
+    if isinstance(value, numbers.Integral):
+        return "int"
+    if isinstance(value, numbers.Real):
+        return "float"
+    if isinstance(value, shading_types._Value):
+        return value.glsl_name
+    return None
+
+
+class _Checker:
+    def __init__(self, program, function, kind, parameters, interface=None):
+        self.program, self.function, self.kind, self.interface = program, function, kind, interface
+        self.tree = source_tree(function).body[0]
+        self.types = FunctionTypes(function, kind, self.tree, parameters)
+        self.scope = dict(parameters)
+        self.returned = []                      # (type, line) of every return
+        self.outer = self._outer_values()
+
+    def _outer_values(self):
+        values = dict(self.function.__globals__)
+        code = self.function.__code__
+        for name, cell in zip(code.co_freevars, self.function.__closure__ or ()):
+            values[name] = cell.cell_contents
+        return values
+
+    def convert(self, node):
+        self.types.converted.add(position(node))
+
+    def error(self, line, reason):
+        return ShaderCompileError(located(self.function, line, self.kind, reason))
+
+    def run(self):
+        self.refuse_loop_variable_misuse()
+        self.statements(self.tree.body)
+        if self.kind == "helper":
+            kinds = {t for t, _ in self.returned}
+            if len(kinds) > 1:
+                (first, _), (other, line) = self.returned[0], next(r for r in self.returned if r[0] != self.returned[0][0])
+                raise self.error(line, f"returns {other} here but {first} elsewhere")
+            result = kinds.pop() if kinds else None
+            declared = _annotations(self.function).get("return")
+            if declared is not None and _annotation_type(declared) not in (None, result):
+                raise self.error(self.tree.lineno, f"declared to return {_annotation_type(declared)} but returns "
+                                                   f"{result or 'nothing'}")
+            if result is not None and not _always_returns(self.tree.body):
+                raise self.error(self.tree.body[-1].end_lineno, "returns a value on some paths but not at the end")
+            self.types.returns = result
+        else:
+            if not _always_returns(self.tree.body):
+                what = "gl_Position and its varyings" if self.kind == "vertex" else "a vec4 (or discard())"
+                raise self.error(self.tree.body[-1].end_lineno, f"must return {what} at the end")
+            self.types.returns = ("vec4", *(v.type for v in self.interface.outputs)) if self.kind == "vertex" \
+                else "vec4"
+        return self.types
+
+    def refuse_loop_variable_misuse(self):
+        """A `for` variable lives in its loop: Python leaves it at the last value after the loop, GLSL one step
+        further, and Python's range() ignores a write to it that GLSL's counter would see."""
+        loops = [node for node in ast.walk(self.tree) if isinstance(node, ast.For) and isinstance(node.target, ast.Name)]
+        counters = {loop.target.id for loop in loops}
+        inside = {id(node) for loop in loops for statement in loop.body for node in ast.walk(statement)
+                  if isinstance(node, ast.Name) and node.id == loop.target.id}
+        targets = {id(loop.target) for loop in loops}
+        for node in ast.walk(self.tree):
+            if isinstance(node, ast.Name) and node.id in counters and id(node) not in targets:
+                if id(node) not in inside:
+                    raise self.error(node.lineno, f"{node.id} is a loop variable, used here outside its loop (Python "
+                                                  "and GLSL leave it at different values): use another variable")
+                if not isinstance(node.ctx, ast.Load):
+                    raise self.error(node.lineno, f"assigning to the loop variable {node.id}: use another variable")
+
+    # --- statements ---
+
+    def statements(self, body):
+        for statement in body:
+            self.statement(statement)
+
+    def statement(self, node):
+        if isinstance(node, (ast.Raise, ast.Assert)) and self.program.debug:
+            return                              # a debugging aid: runs as Python, cannot change the picture
+        refused = _REFUSED.get(type(node))
+        if refused:
+            raise self.error(node.lineno, refused)
+        method = getattr(self, f"statement_{type(node).__name__}", None)
+        if method is None:
+            raise self.error(node.lineno, f"{type(node).__name__} statements have no GLSL meaning")
+        method(node)
+
+    def statement_Pass(self, node):
+        pass
+
+    def statement_Break(self, node):
+        pass
+
+    statement_Continue = statement_Break
+
+    def statement_Expr(self, node):
+        value = node.value
+        if isinstance(value, ast.Constant) and isinstance(value.value, str):
+            return                              # a docstring
+        if isinstance(value, ast.Call) and isinstance(value.func, ast.Name):
+            target = self.lookup(value.func.id, value.func)
+            if target is discard:
+                if self.kind != "fragment":
+                    where = "a helper" if self.kind == "helper" else "a vertex shader"
+                    raise self.error(node.lineno, f"discard() in {where}: only the fragment shader itself can "
+                                                  "discard (return a flag from the helper)")
+                if value.args or value.keywords:
+                    raise self.error(node.lineno, "discard() takes no arguments")
+                return
+            if target is builtins.print:
+                for argument in value.args:
+                    if not (isinstance(argument, ast.Constant) and isinstance(argument.value, str)):
+                        self.expression(argument)
+                return
+        try:
+            self.expression(value, void_allowed=True)
+        except ShaderCompileError as error:
+            if not isinstance(value, ast.Call):
+                raise
+            if not self.program.debug:
+                raise ShaderCompileError(f"{error} (a call that is not shader code runs only in debug mode, "
+                                         "create_context(debug=True))") from None
+
+    def statement_Assign(self, node):
+        if len(node.targets) != 1:
+            raise self.error(node.lineno, "chained assignment (a = b = ...): assign each variable on its own")
+        target = node.targets[0]
+        if isinstance(target, ast.Tuple):
+            if not isinstance(node.value, ast.Tuple) or len(node.value.elts) != len(target.elts):
+                raise self.error(node.lineno, "unpacking: assign each variable on its own")
+            for name, value in zip(target.elts, node.value.elts):
+                self.assign(name, self.expression(value), node, value)
+            return
+        self.assign(target, self.expression(node.value), node, node.value)
+
+    def statement_AnnAssign(self, node):
+        if not isinstance(node.target, ast.Name):
+            raise self.error(node.lineno, "an annotation can only declare a variable")
+        try:
+            annotation = eval(compile(ast.Expression(node.annotation), "<annotation>", "eval"), self.outer)
+        except Exception as error:
+            raise self.error(node.lineno, f"cannot evaluate the annotation: {error}") from None
+        declared = _annotation_type(annotation)
+        if declared is None:
+            raise self.error(node.lineno, f"{ast.unparse(node.annotation)} is not a shader type")
+        if node.target.id in self.scope and self.scope[node.target.id] != declared:
+            raise self.error(node.lineno, f"{node.target.id} is {self.scope[node.target.id]}, declared {declared}")
+        self.scope[node.target.id] = declared
+        self._first_assignment(node.target.id, declared, node)
+        if node.value is not None:
+            self.assign(node.target, self.expression(node.value), node, node.value)
+
+    def statement_AugAssign(self, node):
+        if not isinstance(node.target, ast.Name):
+            raise self._write_error(node)
+        current = self.name_type(node.target)
+        result = self.binary(node.op, current, self.expression(node.value), node, node.target, node.value)
+        if result != current:
+            raise self.error(node.lineno, f"{node.target.id} is {current}; "
+                                          f"{node.target.id} {_OPERATORS[type(node.op)]}= {result} would change its type")
+
+    def _write_error(self, node):
+        return self.error(node.lineno, "writing to a component or element is not supported yet: vectors are "
+                                       "values, build a new one (e.g. c = vec4(c.xyz, 0.5))")
+
+    def assign(self, target, value_type, statement, value):
+        if not isinstance(target, ast.Name):
+            raise self._write_error(statement)
+        if value_type is None:
+            raise self.error(statement.lineno, f"{ast.unparse(value)} returns nothing")
+        name = target.id
+        known = self.scope.get(name)
+        if known is None:
+            self.scope[name] = value_type
+            self._first_assignment(name, value_type, statement)
+        elif known != value_type:
+            if known == "float" and value_type == "int":
+                self.convert(value)
+            else:
+                what = "parameter" if name in dict(self.types.parameters) else "variable"
+                raise self.error(statement.lineno, f"{what} {name} is {known}; assigning {value_type} would change "
+                                                   "its type (use a new variable)")
+        self.types.expressions[id(target)] = self.scope[name]
+
+    def _first_assignment(self, name, type_name, statement):
+        if name not in self.types.variables and name not in dict(self.types.parameters):
+            self.types.variables[name] = type_name
+            self.types.first_assignment[name] = statement
+
+    def statement_If(self, node):
+        self.condition(node.test)
+        self.statements(node.body)
+        self.statements(node.orelse)
+
+    def statement_While(self, node):
+        if node.orelse:
+            raise self.error(node.lineno, "while ... else: GLSL has no loop else")
+        self.condition(node.test)
+        self.statements(node.body)
+
+    def statement_For(self, node):
+        if node.orelse:
+            raise self.error(node.lineno, "for ... else: GLSL has no loop else")
+        iterator = node.iter
+        if not (isinstance(iterator, ast.Call) and isinstance(iterator.func, ast.Name)
+                and self.lookup(iterator.func.id, iterator.func) is range and 1 <= len(iterator.args) <= 3
+                and not iterator.keywords):
+            raise self.error(node.lineno, "a shader loops over integers only: for i in range(start, stop, step)")
+        for argument in iterator.args:
+            if self.expression(argument) != "int":
+                raise self.error(node.lineno, f"range() takes ints, given {self.type_of(argument)}")
+        if len(iterator.args) == 3 and _constant_int(iterator.args[2]) in (None, 0):
+            raise self.error(node.lineno, "range()'s step must be a constant int other than 0 (GLSL's loop "
+                                          "condition depends on its sign)")
+        if not isinstance(node.target, ast.Name):
+            raise self.error(node.lineno, "the loop variable must be a name")
+        self.assign(node.target, "int", node, node.target)
+        self.statements(node.body)
+
+    def statement_Return(self, node):
+        if self.kind == "helper":
+            self.returned.append((None if node.value is None else self.expression(node.value), node.lineno))
+            return
+        if self.kind == "fragment":
+            got = self.expression(node.value) if node.value is not None else "nothing"
+            if got != "vec4":
+                raise self.error(node.lineno, f"returns {got}: a fragment shader returns the colour, a vec4")
+            return
+        outputs = self.interface.outputs
+        values = node.value.elts if isinstance(node.value, ast.Tuple) else [node.value] if node.value else []
+        names = ["gl_Position", *(v.name for v in outputs)]
+        if len(values) != len(names):
+            raise self.error(node.lineno, f"returns {len(values)} value{'s' * (len(values) != 1)}, but its annotation "
+                                          f"makes it return {len(names)}: {', '.join(names)}")
+        expected = ["vec4", *(v.type for v in outputs)]
+        for value, name, wanted in zip(values, names, expected):
+            got = self.expression(value)
+            if got == "int" and wanted == "float":
+                self.convert(value)
+            elif got != wanted:
+                raise self.error(node.lineno, f"returns {got} for {name}, which is {wanted}")
+        if isinstance(node.value, ast.Tuple):
+            self.types.expressions[id(node.value)] = tuple(expected)
+
+    def condition(self, test):
+        got = self.expression(test)
+        if got != "bool":
+            raise self.error(test.lineno, f"the condition {ast.unparse(test)} is {got}; GLSL needs a bool "
+                                          f"(e.g. {ast.unparse(test)} != 0{'.0' if got == 'float' else ''})")
+
+    # --- names ---
+
+    def lookup(self, name, node):
+        """A module-level or closure value the shader reads, or a Python built-in."""
+        if name in self.outer:
+            return self.outer[name]
+        if hasattr(builtins, name):
+            return getattr(builtins, name)
+        raise self.error(node.lineno, f"name {name!r} is not defined")
+
+    def name_type(self, node):
+        if node.id in self.scope:
+            return self.scope[node.id]
+        value = self.lookup(node.id, node)
+        type_name = _value_type(value)
+        if type_name is None:
+            if callable(value):
+                raise self.error(node.lineno, f"{node.id} is a function: call it")
+            raise self.error(node.lineno, f"{node.id} is a {type(value).__name__}: a shader reads only numbers, "
+                                          "vectors and matrices defined in its file (pass the rest as uniforms)")
+        return type_name
+
+    # --- expressions ---
+
+    def type_of(self, node):
+        return self.types.expressions[id(node)]
+
+    def expression(self, node, void_allowed=False):
+        refused = _REFUSED.get(type(node))
+        if refused:
+            raise self.error(node.lineno, refused)
+        method = getattr(self, f"expression_{type(node).__name__}", None)
+        if method is None:
+            raise self.error(node.lineno, f"{ast.unparse(node)}: {type(node).__name__} has no GLSL meaning")
+        result = method(node)
+        if result is None and not void_allowed:
+            raise self.error(node.lineno, f"{ast.unparse(node)} returns nothing")
+        self.types.expressions[id(node)] = result
+        return result
+
+    def expression_Constant(self, node):
+        value = node.value
+        if isinstance(value, bool):
+            return "bool"
+        if isinstance(value, int):
+            if not -2 ** 31 <= value < 2 ** 31:
+                raise self.error(node.lineno, f"{value} does not fit a 32-bit int")
+            return "int"
+        if isinstance(value, float):
+            return "float"
+        raise self.error(node.lineno, f"{value!r}: GLSL has no {type(value).__name__} values")
+
+    def expression_Name(self, node):
+        return self.name_type(node)
+
+    def expression_Attribute(self, node):
+        if isinstance(node.value, ast.Name) and node.value.id not in self.scope:
+            owner = self.lookup(node.value.id, node.value)
+            if isinstance(owner, python_types.ModuleType):
+                value = getattr(owner, node.attr, None)
+                if _value_type(value) in ("float", "int") and not callable(value):
+                    return _value_type(value)
+                raise self.error(node.lineno, f"{ast.unparse(node)}: a shader calls the dialect's built-ins, "
+                                              f"not {owner.__name__}'s functions")
+        owner_type = self.expression(node.value)
+        if owner_type in VECTOR_TYPES:
+            indices = shading_types._swizzle(node.attr, int(owner_type[-1]))
+            if indices is None:
+                raise self.error(node.lineno, f"{owner_type} has no component or swizzle {node.attr!r}")
+            return "float" if len(indices) == 1 else f"vec{len(indices)}"
+        raise self.error(node.lineno, f"{owner_type} has no attribute {node.attr!r}")
+
+    def expression_Subscript(self, node):
+        owner = self.expression(node.value)
+        index = self.expression(node.slice)
+        if index != "int":
+            raise self.error(node.lineno, f"an index is an int, not {index}")
+        if owner in VECTOR_TYPES:
+            return "float"
+        if owner in MATRIX_TYPES:
+            return f"vec{owner[-1]}"
+        raise self.error(node.lineno, f"{owner} cannot be indexed")
+
+    def expression_UnaryOp(self, node):
+        operand = self.expression(node.operand)
+        if isinstance(node.op, ast.Not):
+            if operand != "bool":
+                raise self.error(node.lineno, f"not {operand}: `not` takes a bool")
+            return "bool"
+        if isinstance(node.op, ast.Invert):
+            raise self.error(node.lineno, "~ (bitwise not) is not supported yet")
+        if operand in ("int", *FLOAT_TYPES, *MATRIX_TYPES):
+            return operand
+        raise self.error(node.lineno, f"-{operand}: not defined")
+
+    def expression_BinOp(self, node):
+        return self.binary(node.op, self.expression(node.left), self.expression(node.right), node, node.left,
+                           node.right)
+
+    def binary(self, op, left, right, node, left_node, right_node):
+        symbol = _OPERATORS[type(op)]
+        what = f"{left} {symbol} {right}"
+        if isinstance(op, ast.Pow):
+            raise self.error(node.lineno, "** : use pow(x, y)")
+        if isinstance(op, ast.MatMult):
+            raise self.error(node.lineno, "@ : matrices multiply with *, as in GLSL")
+        if isinstance(op, (ast.FloorDiv, ast.Mod)):
+            if left == right == "int":
+                return "int"
+            instead = "floor(a / b)" if isinstance(op, ast.FloorDiv) else "mod(a, b)"
+            raise self.error(node.lineno, f"{what}: {symbol} is for ints; for floats use {instead}")
+        if not isinstance(op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
+            raise self.error(node.lineno, f"{what}: the bit operator {symbol} is not supported yet")
+        if left == right == "int":
+            if isinstance(op, ast.Div):
+                raise self.error(node.lineno, "int / int: Python and GLSL disagree on it; write a // b for GLSL's "
+                                              "integer division, or float(a) / b")
+            return "int"
+        # an int next to a float, vector or matrix is converted to float (GLSL 3.30 section 4.1.10)
+        if left == "int" and right != "bool":
+            self.convert(left_node)
+            left = "float"
+        if right == "int" and left != "bool":
+            self.convert(right_node)
+            right = "float"
+        if left == right and left in (*FLOAT_TYPES, *MATRIX_TYPES):
+            return left
+        if left == "float" and right in (*VECTOR_TYPES, *MATRIX_TYPES):
+            return right
+        if right == "float" and left in (*VECTOR_TYPES, *MATRIX_TYPES):
+            return left
+        if isinstance(op, ast.Mult) and left in MATRIX_TYPES and right in VECTOR_TYPES and left[-1] == right[-1]:
+            return right
+        if isinstance(op, ast.Mult) and left in VECTOR_TYPES and right in MATRIX_TYPES and left[-1] == right[-1]:
+            return left
+        raise self.error(node.lineno, f"{what}: not defined")
+
+    def expression_Compare(self, node):
+        if len(node.ops) != 1:
+            raise self.error(node.lineno, "a chained comparison: write a < b and b < c")
+        op = type(node.ops[0])
+        if op not in _COMPARISONS:
+            raise self.error(node.lineno, f"{ast.unparse(node)}: `is` and `in` have no GLSL meaning")
+        left, right = self.expression(node.left), self.expression(node.comparators[0])
+        numbers_ = ("int", "float")
+        if left in numbers_ and right in numbers_:
+            if left != right:
+                self.convert(node.left if left == "int" else node.comparators[0])
+            return "bool"
+        if left == right == "bool" and op in (ast.Eq, ast.NotEq):
+            return "bool"
+        raise self.error(node.lineno, f"{left} {_COMPARISONS[op]} {right}: compare scalars (vectors: not supported yet)")
+
+    def expression_BoolOp(self, node):
+        for value in node.values:
+            got = self.expression(value)
+            if got != "bool":
+                raise self.error(node.lineno, f"{ast.unparse(value)} is {got}; `and` and `or` take bools")
+        return "bool"
+
+    def expression_IfExp(self, node):
+        self.condition(node.test)
+        body, orelse = self.expression(node.body), self.expression(node.orelse)
+        if body == orelse:
+            return body
+        if {body, orelse} == {"int", "float"}:
+            self.convert(node.body if body == "int" else node.orelse)
+            return "float"
+        raise self.error(node.lineno, f"the two values of a conditional expression are {body} and {orelse}: "
+                                      "they must have the same type")
+
+    def expression_Tuple(self, node):
+        raise self.error(node.lineno, "a tuple: only a vertex shader returns several values")
+
+    def expression_Call(self, node):
+        if node.keywords:
+            raise self.error(node.lineno, "keyword arguments: GLSL passes arguments by position")
+        if not isinstance(node.func, ast.Name):
+            if isinstance(node.func, ast.Attribute) and isinstance(node.func.value, ast.Name):
+                owner = self.outer.get(node.func.value.id)
+                if isinstance(owner, python_types.ModuleType):
+                    raise self.error(node.lineno, f"{ast.unparse(node.func)}: a shader calls the dialect's built-ins "
+                                                  f"(from pipeline.glsl), not {owner.__name__}'s functions")
+            raise self.error(node.lineno, f"{ast.unparse(node.func)}(...): call a built-in or a helper by its name")
+        name = node.func.id
+        if name in self.scope:
+            raise self.error(node.lineno, f"{name} is a {self.scope[name]}, not a function")
+        target = self.lookup(name, node.func)
+        arguments = [self.expression(a) for a in node.args]
+        builtin = BY_OBJECT.get(id(target))
+        if builtin is not None:
+            return self.call_builtin(builtin, node, arguments)
+        if id(target) in _CONSTRUCTORS:
+            return self.construct(_CONSTRUCTORS[id(target)], node, arguments)
+        if isinstance(target, type) and target in _CONVERSIONS:
+            result = _CONVERSIONS[target]
+            if len(arguments) != 1 or arguments[0] not in ("float", "int", "bool"):
+                raise self.error(node.lineno, f"{name}({', '.join(arguments)}): converts one scalar")
+            return result
+        if target is discard or target is print:
+            raise self.error(node.lineno, f"{name}() is a statement of its own")
+        if isinstance(target, Qualified) or getattr(target, "__module__", "") == "pipeline.shading.qualifiers":
+            raise self.error(node.lineno, f"{name}() qualifies a varying in the vertex shader's return annotation")
+        if (isinstance(target, python_types.FunctionType)
+                and target.__code__.co_filename == self.function.__code__.co_filename):
+            instance = self.program.instance(target, arguments, self, node.lineno)
+            self.types.calls[id(node)] = instance
+            for index, (given, (_, declared)) in enumerate(zip(arguments, instance.parameters)):
+                if given != declared:
+                    self.convert(node.args[index])
+            return instance.returns
+        if isinstance(target, python_types.FunctionType):
+            raise self.error(node.lineno, f"{name} is defined in another file ({target.__code__.co_filename}): "
+                                          "a shader calls helpers of its own file")
+        raise self.error(node.lineno, f"{name}() is not a shader function (GLSL has no {name})")
+
+    def call_builtin(self, builtin, node, arguments):
+        if builtin.integer_overload and arguments and all(a == "int" for a in arguments):
+            raise self.error(node.lineno, f"{builtin.name}() on ints is not supported yet: convert with float()")
+        found = builtin.result(arguments)
+        if found is None:
+            raise self.error(node.lineno, f"{builtin.name}({', '.join(arguments)}): no such built-in; it takes "
+                                          f"{builtin.describe_signatures()}")
+        result, converted = found
+        for i in converted:
+            self.convert(node.args[i])
+        return result
+
+    def construct(self, type_name, node, arguments):
+        if type_name == "bool":
+            if len(arguments) != 1 or arguments[0] not in ("float", "int", "bool"):
+                raise self.error(node.lineno, f"bool({', '.join(arguments)}): converts one scalar")
+            return "bool"
+        kinds = []
+        for argument in arguments:
+            if argument in ("float", "int", "bool"):
+                kinds.append(("s", 1))
+            elif argument in VECTOR_TYPES:
+                kinds.append(("v", int(argument[-1])))
+            else:
+                kinds.append(("m", int(argument[-1]) ** 2))
+        is_matrix = type_name in MATRIX_TYPES
+        try:
+            shading_types._ctor_plan(type_name, int(type_name[-1]), is_matrix, kinds)
+        except TypeError as error:
+            raise self.error(node.lineno, str(error)) from None
+        return type_name
+
+
+def _constant_int(node):
+    """The value of an int literal, or of minus one, else None."""
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        value = _constant_int(node.operand)
+        return None if value is None else -value
+    if isinstance(node, ast.Constant) and type(node.value) is int:
+        return node.value
+    return None
+
+
+def _always_returns(body):
+    """Whether a block ends every path with a return or a discard() (loops are not followed)."""
+    if not body:
+        return False
+    last = body[-1]
+    if isinstance(last, ast.Return):
+        return True
+    if isinstance(last, ast.Expr) and isinstance(last.value, ast.Call) and getattr(last.value.func, "id", "") == "discard":
+        return True
+    if isinstance(last, ast.If):
+        return _always_returns(last.body) and _always_returns(last.orelse)
+    if isinstance(last, ast.While) and isinstance(last.test, ast.Constant) and last.test.value is True:
+        return True
+    return False
