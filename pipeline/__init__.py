@@ -9,12 +9,14 @@ compare, fuzz)."""
 from .api.context import Context, create_context
 from .api.errors import Error
 from .compiler.errors import ShaderCompileError
+# one Python source for both pipelines: its GLSL translation
+from .compiler.glsl_writer import glsl_source
 # moderngl's constants
 from .api.constants import (BLEND, CULL_FACE, DEPTH_TEST, LINE_LOOP, LINE_STRIP, LINES, NOTHING, POINTS,
                             PROGRAM_POINT_SIZE, RASTERIZER_DISCARD, TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES)
 # how many threads the stage loops use
 from .kernels.jit import threads
 
-__all__ = ["create_context", "Context", "Error", "ShaderCompileError", "threads", "NOTHING", "BLEND", "DEPTH_TEST",
+__all__ = ["create_context", "Context", "Error", "ShaderCompileError", "glsl_source", "threads", "NOTHING", "BLEND", "DEPTH_TEST",
            "CULL_FACE", "RASTERIZER_DISCARD", "PROGRAM_POINT_SIZE", "POINTS", "LINES", "LINE_LOOP", "LINE_STRIP",
            "TRIANGLES", "TRIANGLE_STRIP", "TRIANGLE_FAN"]

@@ -15,6 +15,7 @@ Shaders differ between the two sides: the emulator runs Python functions, GL
 runs GLSL. Scenes pick them with
 
     library_program(ctx, "NAME")    # shaders/NAME.py <-> glsl_reference/NAME.{vert,frag}
+    program_pair(ctx, python=(vertex_fn, fragment_fn))    # OpenGL draws their translation
     program_pair(ctx, python=(vertex_fn, fragment_fn), glsl=(vert_src, frag_src))
 
 Optional module-level settings:
@@ -43,6 +44,7 @@ __all__ = [
     "framebuffer_to_array",
     "is_emulator",
     "library_program",
+    "load_module",
     "load_scene",
     "program_pair",
     "render_both",
@@ -85,14 +87,18 @@ def library_program(ctx, name: str, **kwargs):
 def program_pair(ctx, python=None, glsl=None, **kwargs):
     """A user-supplied shader pair: python=(vertex_fn, fragment_fn) for the
     emulator, glsl=(vertex_source, fragment_source) for OpenGL (strings or
-    paths). kwargs go to ctx.program."""
+    paths). Without glsl=, OpenGL draws the Python shaders' translation
+    (pipeline.glsl_source). kwargs go to ctx.program."""
     if is_emulator(ctx):
         if python is None:
             raise ValueError("program_pair: this scene gives no Python shaders (python=...) for the emulator")
         vertex_fn, fragment_fn = python
         return ctx.program(vertex_shader=vertex_fn, fragment_shader=fragment_fn, **kwargs)
     if glsl is None:
-        raise ValueError("program_pair: this scene gives no GLSL shaders (glsl=...) for OpenGL")
+        if python is None:
+            raise ValueError("program_pair: give python=(vertex_fn, fragment_fn), glsl=(vertex, fragment) or both")
+        from ..compiler.glsl_writer import glsl_source
+        glsl = glsl_source(*python)
     vert, frag = glsl
     return ctx.program(vertex_shader=_source(vert), fragment_shader=_source(frag), **kwargs)
 
@@ -106,13 +112,22 @@ def _module_name(path: Path) -> str:
 
 
 def load_scene(path, reload: bool = False):
-    """Import a scene file as a module, registered in sys.modules under a name made of the file name and a
-    hash of its contents. The scene's own folder is first on the import path while it loads, so it imports
+    """Import a scene file as a module (see load_module); it must define render(ctx)."""
+    module = load_module(path, reload, what="scene")
+    if not callable(getattr(module, "render", None)):
+        sys.modules.pop(module.__name__, None)
+        raise ValueError(f"scene {Path(path).resolve()} defines no render(ctx) function")
+    return module
+
+
+def load_module(path, reload: bool = False, what: str = "shader"):
+    """Import a Python file as a module, registered in sys.modules under a name made of the file name and a
+    hash of its contents. The file's own folder is first on the import path while it loads, so it imports
     the modules beside it (its shaders), not others of the same name. A second call for the same file
     returns the same module unless reload=True."""
     path = Path(path).resolve()
     if not path.is_file():
-        raise FileNotFoundError(f"scene file not found: {path}")
+        raise FileNotFoundError(f"{what} file not found: {path}")
     name = _module_name(path)
     if not reload and name in sys.modules:
         return sys.modules[name]
@@ -127,9 +142,6 @@ def load_scene(path, reload: bool = False):
         raise
     finally:
         sys.path.remove(str(path.parent))
-    if not callable(getattr(module, "render", None)):
-        sys.modules.pop(name, None)
-        raise ValueError(f"scene {path} defines no render(ctx) function")
     return module
 
 
