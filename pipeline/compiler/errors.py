@@ -27,13 +27,15 @@ def explain(error, program):
     text = str(error)
     files = {program.vertex.function.__code__.co_filename, program.fragment.function.__code__.co_filename}
     location = None
-    for match in re.finditer(r'File "([^"]+)", line (\d+)|Raised from (\S+) \((\d+)\)', text):
+    for match in re.finditer(r'File "([^"]+)", line (\d+)|(?:Raised from|at) (\S+) \((\d+)\)', text):
         path = os.path.abspath(match.group(1) or match.group(3))
         if path in files:
             location = (path, int(match.group(2) or match.group(4)))
             break
+    plain = [line.strip() for line in text.splitlines() if line.strip() and not line.startswith((" ", "\t"))
+             and not line.startswith(("Failed in", "During:", "File ", "<source elided>"))]
     reason = next((m.group(1).strip() for m in (re.search(p, text) for p in _REASONS) if m),
-                  text.strip().splitlines()[-1] if text.strip() else type(error).__name__)
+                  plain[0] if plain else type(error).__name__)
     reason = re.sub(r"\s+", " ", re.sub(r"\s*Raised from \S+ \(\d+\)", "", reason))
     if location is None:
         return f"{program.vertex.function.__qualname__}/{program.fragment.function.__qualname__}: {reason}"

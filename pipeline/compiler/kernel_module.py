@@ -108,7 +108,8 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW):
     name = f"program_{key}"
     if debug:
         namespace = {"__name__": f"pipeline_debug_{name}"}
-        _registry[key + "-debug"] = (python_shader(program.vertex), python_shader(program.fragment))
+        _registry[key + "-debug"] = (python_shader(program.vertex, vertex_types),
+                                        python_shader(program.fragment, fragment_types))
         source = _module_source(program, key + "-debug", variant)
         source = source.replace("@kernel\n", "").replace("@parallel_kernel\n", "")
         exec(compile(source, f"<debug {name}>", "exec"), namespace)
@@ -118,9 +119,9 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW):
         return CompiledProgram(program, namespace["run_vertex_shader"], namespace["run_fragment_stage"], True)
     if key not in _registry:
         _registry[key] = (transform(program.vertex.function, "vertex", f"pipeline_shaders_{key}_vertex",
-                                    vertex_types.conversions),
+                                    vertex_types),
                           transform(program.fragment.function, "fragment", f"pipeline_shaders_{key}_fragment",
-                                    fragment_types.conversions))
+                                    fragment_types))
     module_name = f"pipeline_kernels.{name}"
     module = sys.modules.get(module_name)
     if module is None:

@@ -1,12 +1,14 @@
-"""A shader's source rewritten for Numba, with GLSL's semantics: the int expressions GLSL converts to float
-(typecheck.py) become float32(i), float literals float32 and `float(x)`
-float32(x); sums and products of four terms or more are regrouped as Mesa's GLSL compiler regroups them
-(reassociate.py); in a fragment shader `discard()` becomes `return vec4(0.0), False` and every `return c`
-`return c, True`. Helper functions of the shader's file are rewritten too, and compiled with it. Line
-numbers are kept, so errors point into the user's file.
+"""A shader's source rewritten with GLSL's semantics, for Numba and for debug mode alike: the int
+expressions GLSL converts to float (typecheck.py) become float32(i); an int `a // b` and `a % b` become
+shading/integer.py's int_divide and int_remainder (llvmpipe's integer `/` and `%`); float literals become
+float32 and `float(x)` float32(x); sums and products of four terms or more are regrouped as Mesa's GLSL
+compiler regroups them (reassociate.py). For Numba, a fragment shader's `discard()` becomes
+`return vec4(0.0), False` and every `return c` `return c, True`. The helper functions of the shader's file
+are rewritten too. Line numbers are kept, so errors and debuggers point into the user's file.
 
-The rewritten code refers to two objects of the pipeline's (float32 and vec4). They are bound to names that
-appear nowhere in the shader's module, chosen per module, so that no name of the user's can be taken.
+The rewritten code refers to four objects of the pipeline's (float32, vec4, int_divide, int_remainder),
+bound to names that appear nowhere in the shader's module, chosen per module, so that no name of the user's
+can be taken.
 
 The rewritten functions live in a module of their own, registered in sys.modules under a name the caller
 derives from the program's contents: a cached kernel that inlines them rebuilds their Numba environment by
@@ -14,14 +16,16 @@ importing that module by name (numba/core/environment.py _rebuild_env), so the n
 where the user's file was, or on whether its module is in sys.modules at all."""
 import ast
 import sys
-import types
+from dataclasses import dataclass
+from types import ModuleType
 
 import numba
 import numpy as np
 
+from ..shading.integer import int_divide, int_remainder
 from ..shading.qualifiers import Discard
 from ..shading.types import vec4
-from .interface import module_helpers, reachable, source_tree
+from .interface import module_helpers, source_tree
 from .reassociate import rebalance
 from .typecheck import position
 
@@ -45,39 +49,57 @@ def _fresh(stem, taken):
 class _Float32Literals(ast.NodeTransformer):
     """GLSL literals are 32-bit: 0.5 -> float32(0.5); float(x) -> float32(x)."""
 
-    def __init__(self, float32_name):
-        self.float32_name = float32_name
+    def __init__(self, names):
+        self.float32 = names.float32
 
     def visit_Constant(self, node):
         if type(node.value) is float:
-            return ast.copy_location(ast.Call(ast.Name(self.float32_name, ast.Load()), [node], []), node)
+            return _call(self.float32, [node], node)
         return node
 
     def visit_Call(self, node):
         self.generic_visit(node)
         if isinstance(node.func, ast.Name) and node.func.id == "float":
-            node.func = ast.copy_location(ast.Name(self.float32_name, ast.Load()), node.func)
+            node.func = ast.copy_location(ast.Name(self.float32, ast.Load()), node.func)
         return node
 
 
-class _IntToFloat(ast.NodeTransformer):
-    """GLSL's implicit int -> float conversions (found by typecheck.py) made explicit: i -> float32(i)."""
+class _GlslSemantics(ast.NodeTransformer):
+    """Where Python and GLSL differ on the same spelling, GLSL's meaning, as typecheck.py found the types: an
+    int converted to float -> float32(i); an int `a // b` -> int_divide(a, b), `a % b` -> int_remainder(a, b),
+    `a //= b` -> `a = int_divide(a, b)` (shading/integer.py)."""
 
-    def __init__(self, float32_name, conversions):
-        self.float32_name, self.conversions = float32_name, conversions
+    def __init__(self, names, types):
+        self.names, self.conversions, self.integer_operations = names, types.conversions, types.integer_operations
 
     def visit(self, node):
         node = super().visit(node)
         if isinstance(node, ast.expr) and hasattr(node, "end_col_offset") and position(node) in self.conversions:
-            return ast.copy_location(ast.Call(ast.Name(self.float32_name, ast.Load()), [node], []), node)
+            return _call(self.names.float32, [node], node)
+        return node
+
+    def _integer_operation(self, op):
+        return self.names.int_divide if isinstance(op, ast.FloorDiv) else self.names.int_remainder
+
+    def visit_BinOp(self, node):
+        self.generic_visit(node)
+        if position(node) in self.integer_operations:
+            return _call(self._integer_operation(node.op), [node.left, node.right], node)
+        return node
+
+    def visit_AugAssign(self, node):
+        self.generic_visit(node)
+        if position(node) in self.integer_operations:
+            value = _call(self._integer_operation(node.op), [ast.Name(node.target.id, ast.Load()), node.value], node)
+            return ast.copy_location(ast.Assign([node.target], value), node)
         return node
 
 
 class _DiscardToReturn(ast.NodeTransformer):
     """Fragment shaders: `discard()` -> `return vec4(0.0), False`; `return c` -> `return c, True`."""
 
-    def __init__(self, float32_name, vec4_name):
-        self.float32_name, self.vec4_name = float32_name, vec4_name
+    def __init__(self, names):
+        self.names = names
         self._inside = False
 
     def visit_FunctionDef(self, node):
@@ -90,9 +112,8 @@ class _DiscardToReturn(ast.NodeTransformer):
     def visit_Expr(self, node):
         call = node.value
         if isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id == "discard":
-            zero = ast.Call(ast.Name(self.float32_name, ast.Load()), [ast.Constant(0.0)], [])
-            dead = ast.Tuple([ast.Call(ast.Name(self.vec4_name, ast.Load()), [zero], []), ast.Constant(False)],
-                             ast.Load())
+            dead = ast.Tuple([_call(self.names.vec4, [_call(self.names.float32, [ast.Constant(0.0)], node)], node),
+                              ast.Constant(False)], ast.Load())
             return ast.copy_location(ast.Return(dead), node)
         return node
 
@@ -101,62 +122,75 @@ class _DiscardToReturn(ast.NodeTransformer):
         return ast.copy_location(ast.Return(ast.Tuple([value, ast.Constant(True)], ast.Load())), node)
 
 
-def transform(function, kind, module_name, conversions):
-    """The shader rewritten for compilation (see the module docstring), as a Numba dispatcher whose globals
-    are the module `module_name`: a copy of the shader's module with its helpers compiled. `conversions` are
-    the positions of the int expressions GLSL converts to float (typecheck.ShaderTypes.conversions)."""
-    helpers = module_helpers(function)
-    module = types.ModuleType(module_name)
-    namespace = module.__dict__
-    namespace.update({k: v for k, v in function.__globals__.items() if k not in ("__name__", "__spec__", "__loader__")})
-    taken = _names_in(namespace, [function, *helpers.values()])
-    float32_name, vec4_name = _fresh("float32_literal", taken), _fresh("discarded_color", taken)
-    namespace.update({float32_name: np.float32, vec4_name: vec4})
-    sys.modules[module_name] = module
-    for name, helper in helpers.items():
-        namespace[name] = _compile(helper, "helper", namespace, float32_name, vec4_name, conversions)
-    return _compile(function, kind, namespace, float32_name, vec4_name, conversions)
+def _call(name, arguments, where):
+    return ast.copy_location(ast.Call(ast.Name(name, ast.Load()), arguments, []), where)
 
 
-def _compile(function, kind, namespace, float32_name, vec4_name, conversions):
-    tree = _IntToFloat(float32_name, conversions).visit(source_tree(function))
-    tree = _Float32Literals(float32_name).visit(rebalance(tree))
-    arguments = tree.body[0].args
-    arguments.args += arguments.kwonlyargs  # uniforms: positional after the inputs (Numba binds keyword-only
-    arguments.kwonlyargs, arguments.kw_defaults = [], []  # parameters unreliably)
-    if kind == "fragment":
-        tree = _DiscardToReturn(float32_name, vec4_name).visit(tree)
+@dataclass(frozen=True)
+class _PipelineNames:
+    """The names the rewritten code binds the pipeline's objects to: none of them appears in the shader's module."""
+    float32: str
+    vec4: str
+    int_divide: str
+    int_remainder: str
+
+    @classmethod
+    def choose(cls, namespace, functions):
+        taken = _names_in(namespace, functions)
+        return cls(*(_fresh(stem, taken) for stem in ("float32_literal", "discarded_color", "int_divide",
+                                                      "int_remainder")))
+
+    def bind(self, namespace):
+        namespace.update({self.float32: np.float32, self.vec4: vec4, self.int_divide: int_divide,
+                          self.int_remainder: int_remainder})
+
+
+def _rewritten(function, kind, names, types, namespace, compiled):
+    """The function compiled from its source with GLSL's semantics (the module docstring), in `namespace`:
+    for Numba (`compiled`: uniforms passed by position, a fragment shader returning (colour, alive)), or as
+    plain Python for debug mode (same file and lines, so a debugger still stops in the user's file)."""
+    tree = _GlslSemantics(names, types).visit(source_tree(function))
+    tree = _Float32Literals(names).visit(rebalance(tree))
+    if compiled:
+        arguments = tree.body[0].args
+        arguments.args += arguments.kwonlyargs  # uniforms: positional after the inputs (Numba binds keyword-only
+        arguments.kwonlyargs, arguments.kw_defaults = [], []  # parameters unreliably)
+        if kind == "fragment":
+            tree = _DiscardToReturn(names).visit(tree)
     ast.fix_missing_locations(tree)
     local = {}
     exec(compile(tree, function.__code__.co_filename, "exec"), namespace, local)
-    return numba.njit(error_model="numpy")(local[function.__name__])
+    return local[function.__name__]
 
 
-def _regrouped(function):
-    """The function as plain Python with its sums and products grouped as Mesa groups them: itself when that
-    changes nothing in it or the helpers it calls, else copies compiled from the regrouped source (same
-    file and lines, so a debugger still stops in the user's file). A closure is kept as written."""
-    helpers = module_helpers(function)
-    trees, changed = {}, False
-    for called in reachable(function, helpers):
-        tree = source_tree(called)
-        before = ast.dump(tree)
-        trees[called] = rebalance(tree)
-        changed |= ast.dump(trees[called]) != before
-    if not changed or function.__code__.co_freevars:
-        return function
-    namespace = dict(function.__globals__)
-    for called, tree in trees.items():
-        local = {}
-        exec(compile(ast.fix_missing_locations(tree), called.__code__.co_filename, "exec"), namespace, local)
-        namespace[called.__name__] = local[called.__name__]
-    return namespace[function.__name__]
+def _namespace(function, helpers, kind, types, compiled, namespace):
+    """The shader's module copied into `namespace` with the pipeline's names bound and its helpers rewritten;
+    returns the rewritten shader."""
+    namespace.update({k: v for k, v in function.__globals__.items() if k not in ("__name__", "__spec__", "__loader__")})
+    names = _PipelineNames.choose(namespace, [function, *helpers.values()])
+    names.bind(namespace)
+    jit = numba.njit(error_model="numpy") if compiled else (lambda f: f)
+    for name, helper in helpers.items():
+        namespace[name] = jit(_rewritten(helper, "helper", names, types, namespace, compiled))
+    return jit(_rewritten(function, kind, names, types, namespace, compiled))
 
 
-def python_shader(interface):
-    """The shader as plain Python (debug mode), with the calling convention of the transformed one:
-    inputs then uniforms by position, and a fragment shader returning (colour, alive)."""
-    function = _regrouped(interface.function)
+def transform(function, kind, module_name, types):
+    """The shader rewritten for compilation (see the module docstring), as a Numba dispatcher whose globals
+    are the module `module_name`: a copy of the shader's module with its helpers compiled. `types` is the
+    shader's typecheck.ShaderTypes."""
+    module = ModuleType(module_name)
+    sys.modules[module_name] = module
+    return _namespace(function, module_helpers(function), kind, types, True, module.__dict__)
+
+
+def python_shader(interface, types):
+    """The shader as plain Python (debug mode), rewritten as the compiled one is, with the calling convention
+    of the transformed one: inputs then uniforms by position, and a fragment shader returning (colour,
+    alive). A closure runs as written (its free variables cannot be rebound)."""
+    function = interface.function
+    if not function.__code__.co_freevars:
+        function = _namespace(function, module_helpers(function), interface.kind, types, False, {})
     n_inputs = len(interface.inputs)
     names = [v.name for v in interface.uniforms]
 

@@ -75,6 +75,7 @@ class FunctionTypes:
     variables: dict = field(default_factory=dict)   # local name -> type, in order of first assignment
     expressions: dict = field(default_factory=dict)  # id(ast node) -> type
     converted: set = field(default_factory=set)      # positions of the int expressions GLSL converts to float
+    integer_operations: set = field(default_factory=set)  # positions of the int // and % (and //=, %=)
     calls: dict = field(default_factory=dict)        # id(ast.Call) -> FunctionTypes of the helper called
     first_assignment: dict = field(default_factory=dict)  # local name -> the statement that first assigns it
 
@@ -97,6 +98,11 @@ class ShaderTypes:
         """Positions of the int expressions converted to float, in the shader and its helpers (all in one file;
         converting a value that is already a float changes nothing, so one set serves every instance)."""
         return set().union(self.shader.converted, *(helper.converted for helper in self.helpers))
+
+    @property
+    def integer_operations(self):
+        """Positions of the int // and % (and //=, %=), in the shader and its helpers."""
+        return set().union(self.shader.integer_operations, *(helper.integer_operations for helper in self.helpers))
 
 
 def check(interface, debug=False):
@@ -562,6 +568,7 @@ class _Checker:
             raise self.error(node.lineno, "@ : matrices multiply with *, as in GLSL")
         if isinstance(op, (ast.FloorDiv, ast.Mod)):
             if left == right == "int":
+                self.types.integer_operations.add(position(node))
                 return "int"
             instead = "floor(a / b)" if isinstance(op, ast.FloorDiv) else "mod(a, b)"
             raise self.error(node.lineno, f"{what}: {symbol} is for ints; for floats use {instead}")

@@ -7,7 +7,7 @@ import operator
 from llvmlite import ir
 from numba.core import cgutils, types
 from numba.core.errors import TypingError
-from numba.core.imputils import lower_builtin, lower_getattr_generic
+from numba.core.imputils import lower_builtin, lower_constant, lower_getattr_generic
 from numba.core.typing.templates import (AbstractTemplate, AttributeTemplate, infer_getattr, infer_global,
                                          signature)
 from numba.extending import NativeValue, box, models, register_model, typeof_impl, unbox
@@ -123,6 +123,13 @@ def _comps(context, builder, ty, val):
 
 
 _FLT = ir.FloatType()
+
+
+@lower_constant(VecType)
+@lower_constant(MatType)
+def _lower_constant(context, builder, ty, value):
+    """A vector or matrix the shader reads from its module (`TINT = vec3(0.9, 0.6, 0.3)`): a constant."""
+    return _pack(context, builder, ty, [context.get_constant(types.float32, c) for c in value._c])
 
 # --- constructors ---
 

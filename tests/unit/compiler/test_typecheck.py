@@ -42,7 +42,7 @@ def test_an_int_next_to_a_float_is_converted_as_in_glsl():
     float32 * int64: the compiled shader's output is the float32 sum, worked out here step by step."""
     interface = describe(int_to_float.fragment, "fragment")
     shader = transform(int_to_float.fragment, "fragment", "test_int_to_float_fragment",
-                       typecheck.check(interface).conversions)
+                       typecheck.check(interface))
     colour, alive = shader(np.float32(0.7), 13)
     step_size = np.float32(0.7) / np.float32(3.0)
     total, wide = np.float32(0.0), 0.0
