@@ -109,6 +109,22 @@ class _Stage:
         return "\n".join(lines) + "\n"
 
 
+def _targets(node):
+    """The targets a statement assigns."""
+    if isinstance(node, ast.Assign):
+        return [t for target in node.targets for t in (target.elts if isinstance(target, ast.Tuple) else [target])]
+    if isinstance(node, (ast.AugAssign, ast.AnnAssign, ast.For)):
+        return [node.target]
+    return []
+
+
+def _root(target):
+    """The variable an assignment target writes: c for c, c.x, c[i] or m[1][2]."""
+    while not isinstance(target, ast.Name):
+        target = target.value
+    return target.id
+
+
 def _qualifier(interpolation):
     return "" if interpolation == "smooth" else f"{interpolation} "
 
@@ -128,10 +144,15 @@ class _Function:
         self.names = {}
         self.direct = self._outputs_written_directly() if self.kind == "vertex" else set()
         parameters = {name for name, _ in types.parameters}
+        written = {_root(target) for node in ast.walk(types.tree) for target in _targets(node)}
+        # main()'s parameters are GLSL's read-only attributes, varyings and uniforms: one it writes is copied
+        self.copied = [name for name, _ in types.parameters if self.kind != "helper" and name in written
+                       and name not in stage.interface.builtins]
         for name in [*(n for n, _ in types.parameters), *types.variables]:
-            is_global = self.kind != "helper" and name in parameters    # an attribute or uniform: kept
+            is_global = self.kind != "helper" and name in parameters and name not in self.copied
             clash = is_reserved(name) or (self.kind != "helper" and name in {v.name for v in stage.interface.outputs})
-            self.names[name] = stage._fresh(name) if clash and not is_global and name not in self.direct else name
+            renamed = (clash and not is_global and name not in self.direct) or name in self.copied
+            self.names[name] = stage._fresh(name) if renamed else name
         self.hoisted = [name for name, statement in types.variables.items()
                         if types.first_assignment[name] not in types.tree.body and name not in self.direct
                         and not isinstance(types.first_assignment[name], ast.For)]
@@ -155,7 +176,9 @@ class _Function:
             signature = f"{returns} {self.stage.helper_names[function.__name__]}({parameters})"
         else:
             header, signature = [], "void main()"                   # the file's first comment names it
-        body = [f"{_INDENT}{types.variables[name]} {self.names[name]};" for name in self.hoisted]
+        parameters = dict(types.parameters)
+        body = [f"{_INDENT}{parameters[name]} {self.names[name]} = {name};" for name in self.copied]
+        body += [f"{_INDENT}{types.variables[name]} {self.names[name]};" for name in self.hoisted]
         body += self.block(types.tree.body, 1)
         if self.kind != "helper" and body and body[-1] == f"{_INDENT}return;":
             body.pop()                                               # main() ends there anyway
@@ -191,6 +214,8 @@ class _Function:
             target, value = node.targets[0], node.value
             if isinstance(target, ast.Tuple):
                 return self.tuple_assignment(node, target, value, pad)
+            if not isinstance(target, ast.Name):
+                return [f"{pad}{self.expression(target)} = {self.expression(value)};"]
             return [f"{pad}{self.declaration(target.id, node)}{self.expression(value)};"]
         if isinstance(node, ast.AnnAssign):
             declaration = self.declaration(node.target.id, node)
@@ -199,7 +224,7 @@ class _Function:
             return [f"{pad}{declaration}{self.expression(node.value)};"]
         if isinstance(node, ast.AugAssign):
             symbol = _BINARY[type(node.op)][0]
-            return [f"{pad}{self.names[node.target.id]} {symbol}= {self.expression(node.value)};"]
+            return [f"{pad}{self.expression(node.target)} {symbol}= {self.expression(node.value)};"]
         if isinstance(node, ast.If):
             return self.if_statement(node, depth, pad)
         if isinstance(node, ast.While):

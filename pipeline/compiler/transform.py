@@ -6,9 +6,12 @@ compiler regroups them (reassociate.py). For Numba, a fragment shader's `discard
 `return vec4(0.0), False` and every `return c` `return c, True`. The helper functions of the shader's file
 are rewritten too. Line numbers are kept, so errors and debuggers point into the user's file.
 
-The rewritten code refers to four objects of the pipeline's (float32, vec4, int_divide, int_remainder),
-bound to names that appear nowhere in the shader's module, chosen per module, so that no name of the user's
-can be taken.
+A write to part of a vector or matrix (`c.xz = v`, `c[i] = x`, `m[1][2] = x`, `c.x += 0.5`) becomes an
+assignment of the whole value, rebuilt with that part replaced.
+
+The rewritten code refers to objects of the pipeline's (float32, the vector and matrix constructors,
+int_divide, int_remainder) and to temporaries, through names that appear nowhere in the shader's module,
+chosen per module, so that no name of the user's can be taken.
 
 The rewritten functions live in a module of their own, registered in sys.modules under a name the caller
 derives from the program's contents: a cached kernel that inlines them rebuilds their Numba environment by
@@ -16,7 +19,7 @@ importing that module by name (numba/core/environment.py _rebuild_env), so the n
 where the user's file was, or on whether its module is in sys.modules at all."""
 import ast
 import sys
-from dataclasses import dataclass
+from copy import deepcopy
 from types import ModuleType
 
 import numba
@@ -24,7 +27,8 @@ import numpy as np
 
 from ..shading.integer import int_divide, int_remainder
 from ..shading.qualifiers import Discard
-from ..shading.types import vec4
+from ..shading import types as shading_types
+from ..shading.types import _swizzle, vec4
 from .interface import module_helpers, source_tree
 from .reassociate import rebalance
 from .typecheck import position
@@ -50,7 +54,7 @@ class _Float32Literals(ast.NodeTransformer):
     """GLSL literals are 32-bit: 0.5 -> float32(0.5); float(x) -> float32(x)."""
 
     def __init__(self, names):
-        self.float32 = names.float32
+        self.float32 = names["float32"]
 
     def visit_Constant(self, node):
         if type(node.value) is float:
@@ -71,15 +75,16 @@ class _GlslSemantics(ast.NodeTransformer):
 
     def __init__(self, names, types):
         self.names, self.conversions, self.integer_operations = names, types.conversions, types.integer_operations
+        self.written = types.written
 
     def visit(self, node):
         node = super().visit(node)
         if isinstance(node, ast.expr) and hasattr(node, "end_col_offset") and position(node) in self.conversions:
-            return _call(self.names.float32, [node], node)
+            return _call(self.names["float32"], [node], node)
         return node
 
     def _integer_operation(self, op):
-        return self.names.int_divide if isinstance(op, ast.FloorDiv) else self.names.int_remainder
+        return self.names["int_divide" if isinstance(op, ast.FloorDiv) else "int_remainder"]
 
     def visit_BinOp(self, node):
         self.generic_visit(node)
@@ -89,10 +94,51 @@ class _GlslSemantics(ast.NodeTransformer):
 
     def visit_AugAssign(self, node):
         self.generic_visit(node)
+        target = node.target
         if position(node) in self.integer_operations:
-            value = _call(self._integer_operation(node.op), [ast.Name(node.target.id, ast.Load()), node.value], node)
-            return ast.copy_location(ast.Assign([node.target], value), node)
-        return node
+            value = _call(self._integer_operation(node.op), [_load(target), node.value], node)
+        elif isinstance(target, ast.Name):
+            return node
+        else:
+            value = ast.copy_location(ast.BinOp(_load(target), node.op, node.value), node)
+        return self.visit_Assign(ast.copy_location(ast.Assign([target], value), node), visited=True)
+
+    def visit_Assign(self, node, visited=False):
+        """`c.xz = v`, `c[i] = x`, `m[j][i] = x`: the vector or matrix rebuilt with the part replaced and
+        assigned whole (GLSL 5.8: writes to components), the value and a computed index read once."""
+        if not visited:
+            self.generic_visit(node)
+        target = node.targets[0]
+        if not isinstance(target, (ast.Attribute, ast.Subscript)):
+            return node
+        statements = []
+        value = self._once(node.value, statements, node)
+        while not isinstance(target, ast.Name):
+            base_type = self.written[position(target.value)]
+            size = int(base_type[-1])
+            parts = [ast.Subscript(_load(target.value), ast.Constant(i), ast.Load()) for i in range(size)]
+            if isinstance(target, ast.Attribute):
+                indices = _swizzle(target.attr, size)
+                for k, i in enumerate(indices):
+                    parts[i] = value if len(indices) == 1 else ast.Subscript(value, ast.Constant(k), ast.Load())
+            else:
+                index = self._once(target.slice, statements, node)
+                for i in range(size):
+                    choose = ast.Compare(index, [ast.Eq()], [ast.Constant(i)])
+                    parts[i] = value if isinstance(index, ast.Constant) and index.value == i else \
+                        parts[i] if isinstance(index, ast.Constant) else ast.IfExp(choose, value, parts[i])
+            value = _call(self.names[base_type], parts, node)
+            target = target.value
+        statements.append(ast.Assign([ast.Name(target.id, ast.Store())], value))
+        return [ast.copy_location(statement, node) for statement in statements]
+
+    def _once(self, expression, statements, where):
+        """The expression, or a temporary holding it when the rebuilt value would read it more than once."""
+        if isinstance(expression, (ast.Name, ast.Constant)):
+            return expression
+        name = self.names.temporary()
+        statements.append(ast.copy_location(ast.Assign([ast.Name(name, ast.Store())], expression), where))
+        return ast.Name(name, ast.Load())
 
 
 class _DiscardToReturn(ast.NodeTransformer):
@@ -112,7 +158,7 @@ class _DiscardToReturn(ast.NodeTransformer):
     def visit_Expr(self, node):
         call = node.value
         if isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id == "discard":
-            dead = ast.Tuple([_call(self.names.vec4, [_call(self.names.float32, [ast.Constant(0.0)], node)], node),
+            dead = ast.Tuple([_call(self.names["vec4"], [_call(self.names["float32"], [ast.Constant(0.0)], node)], node),
                               ast.Constant(False)], ast.Load())
             return ast.copy_location(ast.Return(dead), node)
         return node
@@ -122,27 +168,37 @@ class _DiscardToReturn(ast.NodeTransformer):
         return ast.copy_location(ast.Return(ast.Tuple([value, ast.Constant(True)], ast.Load())), node)
 
 
+def _load(target):
+    """An assignment target as an expression that reads it."""
+    copy = deepcopy(target)
+    for node in ast.walk(copy):
+        if hasattr(node, "ctx"):
+            node.ctx = ast.Load()
+    return copy
+
+
 def _call(name, arguments, where):
     return ast.copy_location(ast.Call(ast.Name(name, ast.Load()), arguments, []), where)
 
 
-@dataclass(frozen=True)
 class _PipelineNames:
-    """The names the rewritten code binds the pipeline's objects to: none of them appears in the shader's module."""
-    float32: str
-    vec4: str
-    int_divide: str
-    int_remainder: str
+    """The names the rewritten code binds the pipeline's objects to, and its temporaries: none of them appears
+    in the shader's module."""
+    OBJECTS = {"float32": np.float32, "int_divide": int_divide, "int_remainder": int_remainder,
+               **{name: cls for name, cls in shading_types.TYPES.items() if name.startswith(("vec", "mat"))}}
 
-    @classmethod
-    def choose(cls, namespace, functions):
-        taken = _names_in(namespace, functions)
-        return cls(*(_fresh(stem, taken) for stem in ("float32_literal", "discarded_color", "int_divide",
-                                                      "int_remainder")))
+    def __init__(self, namespace, functions):
+        self.taken = _names_in(namespace, functions)
+        self.names = {stem: _fresh(f"pipeline_{stem}", self.taken) for stem in self.OBJECTS}
+
+    def __getitem__(self, stem):
+        return self.names[stem]
+
+    def temporary(self):
+        return _fresh("pipeline_part", self.taken)
 
     def bind(self, namespace):
-        namespace.update({self.float32: np.float32, self.vec4: vec4, self.int_divide: int_divide,
-                          self.int_remainder: int_remainder})
+        namespace.update({self.names[stem]: value for stem, value in self.OBJECTS.items()})
 
 
 def _rewritten(function, kind, names, types, namespace, compiled):
@@ -163,11 +219,13 @@ def _rewritten(function, kind, names, types, namespace, compiled):
     return local[function.__name__]
 
 
-def _namespace(function, helpers, kind, types, compiled, namespace):
-    """The shader's module copied into `namespace` with the pipeline's names bound and its helpers rewritten;
-    returns the rewritten shader."""
+def _namespace(function, kind, types, compiled, namespace):
+    """The shader's module copied into `namespace` with the pipeline's names bound and the helpers it calls
+    rewritten; returns the rewritten shader."""
+    called = {helper.function for helper in types.helpers}
+    helpers = {name: helper for name, helper in module_helpers(function).items() if helper in called}
     namespace.update({k: v for k, v in function.__globals__.items() if k not in ("__name__", "__spec__", "__loader__")})
-    names = _PipelineNames.choose(namespace, [function, *helpers.values()])
+    names = _PipelineNames(namespace, [function, *helpers.values()])
     names.bind(namespace)
     jit = numba.njit(error_model="numpy") if compiled else (lambda f: f)
     for name, helper in helpers.items():
@@ -181,7 +239,7 @@ def transform(function, kind, module_name, types):
     shader's typecheck.ShaderTypes."""
     module = ModuleType(module_name)
     sys.modules[module_name] = module
-    return _namespace(function, module_helpers(function), kind, types, True, module.__dict__)
+    return _namespace(function, kind, types, True, module.__dict__)
 
 
 def python_shader(interface, types):
@@ -190,7 +248,7 @@ def python_shader(interface, types):
     alive). A closure runs as written (its free variables cannot be rebound)."""
     function = interface.function
     if not function.__code__.co_freevars:
-        function = _namespace(function, module_helpers(function), interface.kind, types, False, {})
+        function = _namespace(function, interface.kind, types, False, {})
     n_inputs = len(interface.inputs)
     names = [v.name for v in interface.uniforms]
 

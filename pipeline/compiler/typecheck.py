@@ -76,6 +76,7 @@ class FunctionTypes:
     expressions: dict = field(default_factory=dict)  # id(ast node) -> type
     converted: set = field(default_factory=set)      # positions of the int expressions GLSL converts to float
     integer_operations: set = field(default_factory=set)  # positions of the int // and % (and //=, %=)
+    written: dict = field(default_factory=dict)      # position of a vector or matrix written in part -> its type
     calls: dict = field(default_factory=dict)        # id(ast.Call) -> FunctionTypes of the helper called
     first_assignment: dict = field(default_factory=dict)  # local name -> the statement that first assigns it
 
@@ -98,6 +99,11 @@ class ShaderTypes:
         """Positions of the int expressions converted to float, in the shader and its helpers (all in one file;
         converting a value that is already a float changes nothing, so one set serves every instance)."""
         return set().union(self.shader.converted, *(helper.converted for helper in self.helpers))
+
+    @property
+    def written(self):
+        """Position of each vector or matrix written in part (`c.x = ...`, `m[i] = ...`) -> its type."""
+        return {k: v for function in (self.shader, *self.helpers) for k, v in function.written.items()}
 
     @property
     def integer_operations(self):
@@ -363,21 +369,54 @@ class _Checker:
             self.assign(node.target, self.expression(node.value), node, node.value)
 
     def statement_AugAssign(self, node):
-        if not isinstance(node.target, ast.Name):
-            raise self._write_error(node)
-        current = self.name_type(node.target)
-        result = self.binary(node.op, current, self.expression(node.value), node, node.target, node.value)
+        target = node.target
+        current = self.name_type(target) if isinstance(target, ast.Name) else self.part(target, node)
+        result = self.binary(node.op, current, self.expression(node.value), node, target, node.value)
         if result != current:
-            raise self.error(node.lineno, f"{node.target.id} is {current}; "
-                                          f"{node.target.id} {_OPERATORS[type(node.op)]}= {result} would change its type")
+            raise self.error(node.lineno, f"{ast.unparse(target)} is {current}; "
+                                          f"{ast.unparse(target)} {_OPERATORS[type(node.op)]}= {result} would change its type")
 
-    def _write_error(self, node):
-        return self.error(node.lineno, "writing to a component or element is not supported yet: vectors are "
-                                       "values, build a new one (e.g. c = vec4(c.xyz, 0.5))")
+    def part(self, target, statement):
+        """The type of a written component, swizzle, element or column (`c.x`, `c.xy`, `c[i]`, `m[1][2]`) of a
+        local variable or parameter; the types of the vectors and matrices written into are recorded."""
+        if isinstance(target, ast.Name):
+            if target.id not in self.scope:
+                raise self.error(statement.lineno, f"{target.id} is not a variable of the shader: it cannot be written")
+            result = self.scope[target.id]
+        elif isinstance(target, ast.Attribute):
+            base = self.part(target.value, statement)
+            indices = shading_types._swizzle(target.attr, int(base[-1])) if base in VECTOR_TYPES else None
+            if indices is None:
+                raise self.error(statement.lineno, f"{base} has no component or swizzle {target.attr!r}")
+            if len(set(indices)) != len(indices):
+                raise self.error(statement.lineno, f"the swizzle {target.attr!r} names a component twice: it cannot "
+                                                   "be written")
+            result = "float" if len(indices) == 1 else f"vec{len(indices)}"
+        elif isinstance(target, ast.Subscript):
+            base = self.part(target.value, statement)
+            if self.expression(target.slice) != "int":
+                raise self.error(statement.lineno, f"an index is an int, not {self.type_of(target.slice)}")
+            if base not in (*VECTOR_TYPES, *MATRIX_TYPES):
+                raise self.error(statement.lineno, f"{base} cannot be indexed")
+            result = "float" if base in VECTOR_TYPES else f"vec{base[-1]}"
+        else:
+            raise self.error(statement.lineno, f"{ast.unparse(target)} cannot be assigned to")
+        if not isinstance(target, ast.Name):
+            key = position(target.value)
+            if self.types.written.setdefault(key, base) != base:
+                raise self.error(statement.lineno, f"{ast.unparse(target.value)} is {base} here and "
+                                                   f"{self.types.written[key]} in another call: annotate the parameter")
+        self.types.expressions[id(target)] = result
+        return result
 
     def assign(self, target, value_type, statement, value):
         if not isinstance(target, ast.Name):
-            raise self._write_error(statement)
+            wanted = self.part(target, statement)
+            if value_type == "int" and wanted == "float":
+                self.convert(value)
+            elif value_type != wanted:
+                raise self.error(statement.lineno, f"{ast.unparse(target)} is {wanted}; it cannot be given {value_type}")
+            return
         if value_type is None:
             raise self.error(statement.lineno, f"{ast.unparse(value)} returns nothing")
         name = target.id
@@ -596,7 +635,8 @@ class _Checker:
             return right
         if isinstance(op, ast.Mult) and left in VECTOR_TYPES and right in MATRIX_TYPES and left[-1] == right[-1]:
             return left
-        raise self.error(node.lineno, f"{what}: not defined")
+        same_kind = left in VECTOR_TYPES and right in VECTOR_TYPES or left in MATRIX_TYPES and right in MATRIX_TYPES
+        raise self.error(node.lineno, f"{what}: {'sizes differ' if same_kind else 'not defined'}")
 
     def expression_Compare(self, node):
         if len(node.ops) != 1:
