@@ -11,6 +11,7 @@ docstring); kernel plumbing such as load_* / store_* is in pipeline.shading.stor
 
 The built-ins shadow Python's abs, min, max, round and pow in a module that star-imports this one.
 """
+from .shading.integer import floatBitsToInt, intBitsToFloat, isinf, isnan
 from .shading.geometric import cross, distance, dot, faceforward, length, normalize, reflect, refract
 from .shading.matrices import determinant, inverse, matrixCompMult, transpose
 from .shading.qualifiers import discard, flat, noperspective, smooth
@@ -29,6 +30,7 @@ __all__ = [
     # common
     "abs", "sign", "floor", "ceil", "trunc", "round", "roundEven", "fract",
     "mod", "min", "max", "clamp", "mix", "step", "smoothstep", "fma",
+    "isnan", "isinf", "floatBitsToInt", "intBitsToFloat",
     # geometric
     "length", "distance", "dot", "cross", "normalize", "faceforward", "reflect", "refract",
     # matrices

@@ -4,7 +4,7 @@ spelling in GLSL. The type checker (typecheck.py) types calls from these declara
 
 A signature is a tuple of parameter patterns and a result pattern:
   "T"  genType: float, vec2, vec3 or vec4, the same type wherever T appears in one call
-  "f"  float                     "v3"  vec3
+  "f"  float      "i"  int      "b"  bool (a result)      "v3"  vec3
   "M"  mat2, mat3 or mat4, the same type wherever M appears in one call
 An int argument where a float is expected is converted (GLSL 3.30 section 4.1.10, implicit conversions).
 """
@@ -34,11 +34,14 @@ class Builtin:
                 bound = _bind(parameters, arguments)
                 if bound is not None:
                     generic, converted = bound
-                    return generic.get(result, {"f": "float", "v3": "vec3"}.get(result)), converted
+                    return generic.get(result, _FIXED.get(result)), converted
         return None
 
     def describe_signatures(self):
         return " or ".join(f"{self.spelling}({', '.join(p)})" for p, _ in self.signatures)
+
+
+_FIXED = {"f": "float", "i": "int", "b": "bool", "v3": "vec3"}
 
 
 def _bind(parameters, arguments):
@@ -47,11 +50,8 @@ def _bind(parameters, arguments):
         if argument == "int" and pattern in ("f", "T"):
             argument = "float"
             converted.append(index)
-        if pattern == "f":
-            if argument != "float":
-                return None
-        elif pattern == "v3":
-            if argument != "vec3":
+        if pattern in _FIXED:
+            if argument != _FIXED[pattern]:
                 return None
         else:
             allowed = FLOAT_TYPES if pattern == "T" else MATRIX_TYPES
@@ -83,6 +83,9 @@ BUILTINS = {
     **_declare(_T2 + ((("f", "T"), "T"),), "step"),
     **_declare(((("T", "T", "T"), "T"), (("f", "f", "T"), "T")), "smoothstep"),
     **_declare(((("T", "T", "T"), "T"),), "fma"),
+    **_declare(((("f",), "b"),), "isnan", "isinf"),           # vector forms: with bvec (issue 8)
+    **_declare(((("f",), "i"),), "floatBitsToInt"),           # vector forms: with ivec
+    **_declare(((("i",), "f"),), "intBitsToFloat"),
     # geometric (8.4)
     **_declare(((("T",), "f"),), "length"),
     **_declare(((("T", "T"), "f"),), "distance", "dot"),

@@ -20,13 +20,16 @@ from .builtins import BY_OBJECT, is_reserved
 from .errors import ShaderCompileError
 from .link import link
 
-# Python operator -> (GLSL spelling, precedence): higher binds tighter (GLSL 3.30 section 5.1).
-_BINARY = {ast.Add: ("+", 5), ast.Sub: ("-", 5), ast.Mult: ("*", 6), ast.Div: ("/", 6),
-           ast.FloorDiv: ("/", 6), ast.Mod: ("%", 6)}
-_COMPARE = {ast.Lt: ("<", 4), ast.LtE: ("<=", 4), ast.Gt: (">", 4), ast.GtE: (">=", 4),
-            ast.Eq: ("==", 3), ast.NotEq: ("!=", 3)}
-_BOOL = {ast.And: ("&&", 2), ast.Or: ("||", 1)}
-_UNARY, _POSTFIX, _CONDITIONAL = 7, 8, 0
+# Python operator -> (GLSL spelling, precedence): higher binds tighter (GLSL 3.30 section 5.1). GLSL's
+# bit operators bind looser than its comparisons, Python's tighter: the tree is kept, parentheses follow.
+_BINARY = {ast.Add: ("+", 10), ast.Sub: ("-", 10), ast.Mult: ("*", 11), ast.Div: ("/", 11),
+           ast.FloorDiv: ("/", 11), ast.Mod: ("%", 11), ast.LShift: ("<<", 9), ast.RShift: (">>", 9),
+           ast.BitAnd: ("&", 6), ast.BitXor: ("^", 5), ast.BitOr: ("|", 4)}
+_COMPARE = {ast.Lt: ("<", 8), ast.LtE: ("<=", 8), ast.Gt: (">", 8), ast.GtE: (">=", 8),
+            ast.Eq: ("==", 7), ast.NotEq: ("!=", 7)}
+_BOOL = {ast.And: ("&&", 3), ast.Or: ("||", 1)}
+_BIT_OPERATORS = (ast.LShift, ast.RShift, ast.BitAnd, ast.BitXor, ast.BitOr)
+_UNARY, _POSTFIX, _CONDITIONAL = 12, 13, 0
 _INDENT = "    "
 
 
@@ -214,9 +217,7 @@ class _Function:
             target, value = node.targets[0], node.value
             if isinstance(target, ast.Tuple):
                 return self.tuple_assignment(node, target, value, pad)
-            if not isinstance(target, ast.Name):
-                return [f"{pad}{self.expression(target)} = {self.expression(value)};"]
-            return [f"{pad}{self.declaration(target.id, node)}{self.expression(value)};"]
+            return [f"{pad}{self.assigned(target, node)}{self.expression(value)};"]
         if isinstance(node, ast.AnnAssign):
             declaration = self.declaration(node.target.id, node)
             if node.value is None:
@@ -243,15 +244,25 @@ class _Function:
         return f"{renamed} = "
 
     def tuple_assignment(self, node, target, value, pad):
-        # a, b = x, y reads every value before assigning any: through temporaries, as Python does
+        # a, b = x, y reads every value before assigning any: through temporaries where a value reads a target
+        targets = {_root(element) for element in target.elts}
+        if not any(isinstance(n, ast.Name) and n.id in targets for v in value.elts for n in ast.walk(v)):
+            return [f"{pad}{self.assigned(element, node)}{self.expression(expression)};"
+                    for element, expression in zip(target.elts, value.elts)]
         out, temporaries = [], []
         for element, expression in zip(target.elts, value.elts):
-            temporary = self.stage._fresh(f"{element.id}_new")
+            temporary = self.stage._fresh(f"{_root(element)}_new")
             temporaries.append(temporary)
             out.append(f"{pad}{self.types.type_of(expression)} {temporary} = {self.expression(expression)};")
         for element, temporary in zip(target.elts, temporaries):
-            out.append(f"{pad}{self.declaration(element.id, node)}{temporary};")
+            out.append(f"{pad}{self.assigned(element, node)}{temporary};")
         return out
+
+    def assigned(self, target, statement):
+        """`type name = `, `name = ` or `c.xy = `: the left of an assignment."""
+        if isinstance(target, ast.Name):
+            return self.declaration(target.id, statement)
+        return f"{self.expression(target)} = "
 
     def if_statement(self, node, depth, pad):
         out = [f"{pad}if ({self.expression(node.test)}) {{", *self.block(node.body, depth + 1)]
@@ -316,15 +327,16 @@ class _Function:
         if isinstance(node, ast.Subscript):
             return f"{self.expression(node.value, _POSTFIX)}[{self.expression(node.slice)}]", _POSTFIX
         if isinstance(node, ast.UnaryOp):
-            symbol = "!" if isinstance(node.op, ast.Not) else {ast.USub: "-", ast.UAdd: "+"}[type(node.op)]
+            symbol = {ast.Not: "!", ast.USub: "-", ast.UAdd: "+", ast.Invert: "~"}[type(node.op)]
             operand = self.expression(node.operand, _UNARY)
             if isinstance(node.operand, ast.UnaryOp) or operand.startswith(("-", "+")):
                 operand = f"({operand})"                          # never -- or ++
             return f"{symbol}{operand}", _UNARY
         if isinstance(node, ast.BinOp):
             symbol, precedence = _BINARY[type(node.op)]
-            return (f"{self.expression(node.left, precedence)} {symbol} "
-                    f"{self.expression(node.right, precedence, right=True)}"), precedence
+            left, right = (self.expression(child, self._bracketing(node, child, precedence), right=child is node.right)
+                           for child in (node.left, node.right))
+            return f"{left} {symbol} {right}", precedence
         if isinstance(node, ast.Compare):
             symbol, precedence = _COMPARE[type(node.ops[0])]
             return (f"{self.expression(node.left, precedence + 1)} {symbol} "
@@ -338,6 +350,14 @@ class _Function:
         if isinstance(node, ast.Call):
             return f"{self.callee(node)}({', '.join(self.expression(a) for a in node.args)})", _POSTFIX
         raise ShaderCompileError(f"cannot translate {ast.unparse(node)} (line {node.lineno})")
+
+    @staticmethod
+    def _bracketing(node, child, precedence):
+        """The precedence a child must beat to go without parentheses: for the bit and shift operators, any
+        other operation is bracketed, for the reader (`h ^ (h << 7)`), though GLSL would not need it."""
+        if type(node.op) in _BIT_OPERATORS and isinstance(child, ast.BinOp) and type(child.op) is not type(node.op):
+            return _POSTFIX
+        return precedence
 
     def resolve(self, name):
         """What a name the function does not assign means, as Python finds it: closure, module, built-ins."""

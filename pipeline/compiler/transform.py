@@ -1,6 +1,6 @@
 """A shader's source rewritten with GLSL's semantics, for Numba and for debug mode alike: the int
-expressions GLSL converts to float (typecheck.py) become float32(i); an int `a // b` and `a % b` become
-shading/integer.py's int_divide and int_remainder (llvmpipe's integer `/` and `%`); float literals become
+expressions GLSL converts to float (typecheck.py) become float32(i); int operations take GLSL's 32-bit meaning
+from shading/integer.py (llvmpipe's `/`, `%`, shifts, and wrap-around `+ - *`); float literals become
 float32 and `float(x)` float32(x); sums and products of four terms or more are regrouped as Mesa's GLSL
 compiler regroups them (reassociate.py). For Numba, a fragment shader's `discard()` becomes
 `return vec4(0.0), False` and every `return c` `return c, True`. The helper functions of the shader's file
@@ -10,7 +10,7 @@ A write to part of a vector or matrix (`c.xz = v`, `c[i] = x`, `m[1][2] = x`, `c
 assignment of the whole value, rebuilt with that part replaced.
 
 The rewritten code refers to objects of the pipeline's (float32, the vector and matrix constructors,
-int_divide, int_remainder) and to temporaries, through names that appear nowhere in the shader's module,
+shading/integer.py's functions) and to temporaries, through names that appear nowhere in the shader's module,
 chosen per module, so that no name of the user's can be taken.
 
 The rewritten functions live in a module of their own, registered in sys.modules under a name the caller
@@ -25,7 +25,7 @@ from types import ModuleType
 import numba
 import numpy as np
 
-from ..shading.integer import int_divide, int_remainder
+from ..shading import integer
 from ..shading.qualifiers import Discard
 from ..shading import types as shading_types
 from ..shading.types import _swizzle, vec4
@@ -83,20 +83,30 @@ class _GlslSemantics(ast.NodeTransformer):
             return _call(self.names["float32"], [node], node)
         return node
 
-    def _integer_operation(self, op):
-        return self.names["int_divide" if isinstance(op, ast.FloorDiv) else "int_remainder"]
+    def _integer_operation(self, op, left, right, where):
+        """GLSL's meaning of an int operation (shading/integer.py)."""
+        function = _INTEGER_FUNCTIONS.get(type(op))
+        if function is not None:
+            return _call(self.names[function], [left, right], where)
+        return _call(self.names["int_wrap"], [ast.copy_location(ast.BinOp(left, op, right), where)], where)
 
     def visit_BinOp(self, node):
         self.generic_visit(node)
         if position(node) in self.integer_operations:
-            return _call(self._integer_operation(node.op), [node.left, node.right], node)
+            return self._integer_operation(node.op, node.left, node.right, node)
+        return node
+
+    def visit_UnaryOp(self, node):
+        self.generic_visit(node)
+        if position(node) in self.integer_operations:
+            return _call(self.names["int_wrap"], [node], node)
         return node
 
     def visit_AugAssign(self, node):
         self.generic_visit(node)
         target = node.target
         if position(node) in self.integer_operations:
-            value = _call(self._integer_operation(node.op), [_load(target), node.value], node)
+            value = self._integer_operation(node.op, _load(target), node.value, node)
         elif isinstance(target, ast.Name):
             return node
         else:
@@ -139,6 +149,10 @@ class _GlslSemantics(ast.NodeTransformer):
         name = self.names.temporary()
         statements.append(ast.copy_location(ast.Assign([ast.Name(name, ast.Store())], expression), where))
         return ast.Name(name, ast.Load())
+
+
+_INTEGER_FUNCTIONS = {ast.FloorDiv: "int_divide", ast.Mod: "int_remainder", ast.LShift: "shift_left",
+                      ast.RShift: "shift_right"}
 
 
 class _DiscardToReturn(ast.NodeTransformer):
@@ -184,7 +198,7 @@ def _call(name, arguments, where):
 class _PipelineNames:
     """The names the rewritten code binds the pipeline's objects to, and its temporaries: none of them appears
     in the shader's module."""
-    OBJECTS = {"float32": np.float32, "int_divide": int_divide, "int_remainder": int_remainder,
+    OBJECTS = {"float32": np.float32, **{name: getattr(integer, name) for name in integer.__all__},
                **{name: cls for name, cls in shading_types.TYPES.items() if name.startswith(("vec", "mat"))}}
 
     def __init__(self, namespace, functions):

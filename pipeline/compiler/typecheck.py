@@ -75,7 +75,7 @@ class FunctionTypes:
     variables: dict = field(default_factory=dict)   # local name -> type, in order of first assignment
     expressions: dict = field(default_factory=dict)  # id(ast node) -> type
     converted: set = field(default_factory=set)      # positions of the int expressions GLSL converts to float
-    integer_operations: set = field(default_factory=set)  # positions of the int // and % (and //=, %=)
+    integer_operations: set = field(default_factory=set)  # positions of the int operations that need GLSL's meaning
     written: dict = field(default_factory=dict)      # position of a vector or matrix written in part -> its type
     calls: dict = field(default_factory=dict)        # id(ast.Call) -> FunctionTypes of the helper called
     first_assignment: dict = field(default_factory=dict)  # local name -> the statement that first assigns it
@@ -107,7 +107,8 @@ class ShaderTypes:
 
     @property
     def integer_operations(self):
-        """Positions of the int // and % (and //=, %=), in the shader and its helpers."""
+        """Positions of the int operations that need GLSL's 32-bit meaning (+ - * // % << >>, unary -, and their
+        augmented assignments), in the shader and its helpers."""
         return set().union(self.shader.integer_operations, *(helper.integer_operations for helper in self.helpers))
 
 
@@ -589,7 +590,11 @@ class _Checker:
                 raise self.error(node.lineno, f"not {operand}: `not` takes a bool")
             return "bool"
         if isinstance(node.op, ast.Invert):
-            raise self.error(node.lineno, "~ (bitwise not) is not supported yet")
+            if operand != "int":
+                raise self.error(node.lineno, f"~{operand}: ~ is for ints")
+            return "int"
+        if operand == "int" and isinstance(node.op, ast.USub) and not isinstance(node.operand, ast.Constant):
+            self.types.integer_operations.add(position(node))              # -INT_MIN wraps
         if operand in ("int", *FLOAT_TYPES, *MATRIX_TYPES):
             return operand
         raise self.error(node.lineno, f"-{operand}: not defined")
@@ -605,18 +610,18 @@ class _Checker:
             raise self.error(node.lineno, "** : use pow(x, y)")
         if isinstance(op, ast.MatMult):
             raise self.error(node.lineno, "@ : matrices multiply with *, as in GLSL")
-        if isinstance(op, (ast.FloorDiv, ast.Mod)):
-            if left == right == "int":
-                self.types.integer_operations.add(position(node))
-                return "int"
-            instead = "floor(a / b)" if isinstance(op, ast.FloorDiv) else "mod(a, b)"
-            raise self.error(node.lineno, f"{what}: {symbol} is for ints; for floats use {instead}")
         if not isinstance(op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
-            raise self.error(node.lineno, f"{what}: the bit operator {symbol} is not supported yet")
+            if left == right == "int":
+                if not isinstance(op, (ast.BitAnd, ast.BitOr, ast.BitXor)):
+                    self.types.integer_operations.add(position(node))      # //, %, << and >>: GLSL's meaning
+                return "int"
+            instead = {ast.FloorDiv: "floor(a / b)", ast.Mod: "mod(a, b)"}.get(type(op))
+            raise self.error(node.lineno, f"{what}: {symbol} is for ints" + (f"; for floats use {instead}" if instead else ""))
         if left == right == "int":
             if isinstance(op, ast.Div):
                 raise self.error(node.lineno, "int / int: Python and GLSL disagree on it; write a // b for GLSL's "
                                               "integer division, or float(a) / b")
+            self.types.integer_operations.add(position(node))              # wraps at 32 bits
             return "int"
         # an int next to a float, vector or matrix is converted to float (GLSL 3.30 section 4.1.10)
         if left == "int" and right != "bool":

@@ -1,12 +1,18 @@
-"""GLSL's integer `/` and `%` as llvmpipe computes them, written in Python `//` and `%` (which Python defines
-otherwise): the compiler (compiler/transform.py) rewrites an int `a // b` into int_divide(a, b) and an int
-`a % b` into int_remainder(a, b), in both modes.
+"""GLSL's 32-bit int arithmetic as llvmpipe computes it, for Python's int operators (which Python and Numba
+define otherwise: unbounded or 64-bit, floor division): the compiler (compiler/transform.py) rewrites an
+int `a // b` into int_divide(a, b), `a % b` into int_remainder(a, b), `a << n` and `a >> n` into
+shift_left and shift_right, and wraps `+`, `-` and `*` with int_wrap, in both modes. `&`, `|`, `^` and `~`
+need nothing: on values that fit 32 bits they give the same bits.
 
 Measured on llvmpipe (Mesa 22.3.6, notes/llvmpipe-corrections.md): `/` truncates toward zero and gives 0
 for a divisor of 0 (lp_bld_nir.c do_int_divide); `%` is an unsigned remainder of the two 32-bit patterns
 (Mesa lowers GLSL's `%`, undefined for negative operands, to nir_op_umod), so -7 % 3 is 0, and x % 0 is -1."""
 import numpy as np
-from numba.extending import register_jitable
+from llvmlite import ir
+from numba.core import types
+from numba.extending import intrinsic, overload, register_jitable
+
+__all__ = ["int_divide", "int_remainder", "int_wrap", "shift_left", "shift_right"]   # what the compiler binds
 
 _WORD = np.int64(1 << 32)
 _SIGN = np.int64(1 << 31)
@@ -34,3 +40,79 @@ def int_remainder(a, b):
     if b == 0:
         return np.int64(-1)
     return _int32((a % _WORD) % (b % _WORD))
+
+
+@register_jitable
+def int_wrap(x):
+    """An int +, -, * or unary - wrapped to 32 bits, as GLSL's int arithmetic is (measured on llvmpipe)."""
+    return _int32(np.int64(x))
+
+
+@register_jitable
+def shift_left(a, count):
+    """GLSL's `a << count`: llvmpipe uses the low 5 bits of the count (NIR's ishl), and the result wraps."""
+    return _int32(np.int64(a) << (np.int64(count) & 31))
+
+
+@register_jitable
+def shift_right(a, count):
+    """GLSL's `a >> count` on an int: arithmetic, by the low 5 bits of the count (NIR's ishr)."""
+    return np.int64(a) >> (np.int64(count) & 31)
+
+
+# --- the built-ins that see a float's bits (GLSL 3.30 section 8.3), scalar ---
+
+@intrinsic
+def _float_bits(typingctx, x):
+    def codegen(context, builder, signature, arguments):
+        return builder.bitcast(arguments[0], ir.IntType(32))
+    return types.int32(types.float32), codegen
+
+
+@intrinsic
+def _int_bits(typingctx, x):
+    def codegen(context, builder, signature, arguments):
+        return builder.bitcast(arguments[0], ir.FloatType())
+    return types.float32(types.int32), codegen
+
+
+def floatBitsToInt(value):
+    """The bits of a float as an int."""
+    return np.int64(np.float32(value).view(np.int32))
+
+
+def intBitsToFloat(value):
+    """The float whose bits are the int's (its low 32 bits)."""
+    return np.int32(_int32(np.int64(value))).view(np.float32)
+
+
+def isnan(value):
+    value = np.float32(value)
+    return bool(value != value)
+
+
+def isinf(value):
+    return bool(abs(np.float32(value)) == np.float32(np.inf))
+
+
+@overload(floatBitsToInt)
+def _floatBitsToInt(value):
+    return lambda value: np.int64(_float_bits(np.float32(value)))
+
+
+@overload(intBitsToFloat)
+def _intBitsToFloat(value):
+    return lambda value: _int_bits(np.int32(_int32(np.int64(value))))
+
+
+@overload(isnan)
+def _isnan(value):
+    def impl(value):
+        value = np.float32(value)
+        return value != value
+    return impl
+
+
+@overload(isinf)
+def _isinf(value):
+    return lambda value: abs(np.float32(value)) == np.float32(np.inf)
