@@ -37,12 +37,16 @@ def _s_inversesqrt(x): return _fdiv(_ONE, _sqrt(x))
 def _s_abs(x): return _fabs(x)
 
 
+_SMALLEST_NORMAL = _F32(1.1754944e-38)
+
+
 def _s_sign(x):
-    if x > _ZERO:
+    # lp_build_sgn under denormals-are-zero (measured): NaN, -0.0 and denormals give +0.0
+    if x >= _SMALLEST_NORMAL:
         return _ONE
-    if x < _ZERO:
+    if x <= -_SMALLEST_NORMAL:
         return -_ONE
-    return x * _ZERO          # 0 stays 0, -0 stays -0 (-0 * 0 = -0), NaN stays NaN
+    return _ZERO
 
 
 def _s_floor(x): return _floor(x)
@@ -51,8 +55,22 @@ def _s_trunc(x): return _trunc(x)
 def _s_round(x): return _rint(x)        # Mesa: round() is roundEven
 def _s_fract(x): return x - _floor(x)
 def _s_mod(x, y): return x - y * _floor(_fdiv(x, y))
-def _s_min(x, y): return y if y < x else x
-def _s_max(x, y): return y if x < y else x
+# llvmpipe's min and max (measured, notes/llvmpipe-corrections.md): a NaN operand gives the other one, and a
+# tie (-0.0 and +0.0) the second, as x86 minps / maxps do
+def _s_min(x, y):
+    if x != x:
+        return y
+    if y != y:
+        return x
+    return x if x < y else y
+
+
+def _s_max(x, y):
+    if x != x:
+        return y
+    if y != y:
+        return x
+    return x if x > y else y
 
 
 def _s_clamp(x, lo, hi):
@@ -60,7 +78,7 @@ def _s_clamp(x, lo, hi):
 
 
 def _s_mix(x, y, a): return x + a * (y - x)        # llvmpipe's lerp (measured)
-def _s_step(edge, x): return _ZERO if x < edge else _ONE
+def _s_step(edge, x): return _ONE if x >= edge else _ZERO      # an ordered compare: 0 for a NaN
 
 
 def _s_smoothstep(e0, e1, x):
