@@ -13,7 +13,7 @@ The built-ins shadow Python's abs, min, max, round and pow in a module that star
 """
 from .shading.integer import floatBitsToInt, intBitsToFloat, isinf, isnan
 from .shading.geometric import cross, distance, dot, faceforward, length, normalize, reflect, refract
-from .shading.matrices import determinant, inverse, matrixCompMult, transpose
+from .shading.matrices import determinant, inverse, matrixCompMult, outerProduct, transpose
 from .shading.qualifiers import discard, flat, noperspective, smooth
 from .shading.scalar import (abs, acos, asin, atan, ceil, clamp, cos, degrees, exp, exp2, floor, fma, fract,
                              inversesqrt, log, log2, max, min, mix, mod, pow, radians, round, roundEven, sign,
@@ -34,7 +34,7 @@ __all__ = [
     # geometric
     "length", "distance", "dot", "cross", "normalize", "faceforward", "reflect", "refract",
     # matrices
-    "transpose", "determinant", "inverse", "matrixCompMult",
+    "transpose", "determinant", "inverse", "matrixCompMult", "outerProduct",
     # interpolation qualifiers and discard
     "smooth", "flat", "noperspective", "discard",
 ]

@@ -6,6 +6,7 @@ A signature is a tuple of parameter patterns and a result pattern:
   "T"  genType: float, vec2, vec3 or vec4, the same type wherever T appears in one call
   "f"  float      "i"  int      "b"  bool (a result)      "v3"  vec3
   "M"  mat2, mat3 or mat4, the same type wherever M appears in one call
+  "V"  vec2, vec3 or vec4, the same wherever V appears ("outer": the square matrix of V's size)
 An int argument where a float is expected is converted (GLSL 3.30 section 4.1.10, implicit conversions).
 """
 from dataclasses import dataclass
@@ -29,6 +30,8 @@ class Builtin:
 
     def result(self, arguments):
         """(result type, indices of the int arguments converted to float), or None if no signature fits."""
+        if self.integer_overload and arguments and all(a == "int" for a in arguments):
+            return (None if len(arguments) != len(self.signatures[0][0]) else "int"), []
         for parameters, result in self.signatures:
             if len(parameters) == len(arguments):
                 bound = _bind(parameters, arguments)
@@ -42,6 +45,7 @@ class Builtin:
 
 
 _FIXED = {"f": "float", "i": "int", "b": "bool", "v3": "vec3"}
+VECTOR_TYPES = ("vec2", "vec3", "vec4")
 
 
 def _bind(parameters, arguments):
@@ -54,9 +58,11 @@ def _bind(parameters, arguments):
             if argument != _FIXED[pattern]:
                 return None
         else:
-            allowed = FLOAT_TYPES if pattern == "T" else MATRIX_TYPES
+            allowed = {"T": FLOAT_TYPES, "M": MATRIX_TYPES, "V": VECTOR_TYPES}[pattern]
             if argument not in allowed or generic.setdefault(pattern, argument) != argument:
                 return None
+    if "V" in generic:
+        generic["outer"] = f"mat{generic['V'][-1]}"
     return generic, converted
 
 
@@ -98,6 +104,7 @@ BUILTINS = {
     **_declare(((("M",), "M"),), "transpose", "inverse"),
     **_declare(((("M",), "f"),), "determinant"),
     **_declare(((("M", "M"), "M"),), "matrixCompMult"),
+    **_declare(((("V", "V"), "outer"),), "outerProduct"),     # square only: the dialect has no mat2x3
 }
 
 # The dialect object each declaration describes (a shader may import a built-in under another name).

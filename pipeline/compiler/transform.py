@@ -267,7 +267,8 @@ def python_shader(interface, types):
     names = [v.name for v in interface.uniforms]
 
     def call(args):
-        return function(*args[:n_inputs], **dict(zip(names, args[n_inputs:])))
+        with np.errstate(all="ignore"):       # float32 overflow, NaN casts: values, as in compiled code
+            return function(*args[:n_inputs], **dict(zip(names, args[n_inputs:])))
 
     if interface.kind == "fragment":
         def fragment(*args):

@@ -723,10 +723,8 @@ class _Checker:
         raise self.error(node.lineno, f"{name}() is not a shader function (GLSL has no {name})")
 
     def call_builtin(self, builtin, node, arguments):
-        if builtin.integer_overload and arguments and all(a == "int" for a in arguments):
-            raise self.error(node.lineno, f"{builtin.name}() on ints is not supported yet: convert with float()")
         found = builtin.result(arguments)
-        if found is None:
+        if found is None or found[0] is None:
             raise self.error(node.lineno, f"{builtin.name}({', '.join(arguments)}): no such built-in; it takes "
                                           f"{builtin.describe_signatures()}")
         result, converted = found

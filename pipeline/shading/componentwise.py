@@ -5,6 +5,7 @@ generates the matching Numba implementation per argument types."""
 import inspect
 
 import numpy as np
+from numba.core import types
 from numba.core.errors import TypingError
 from numba.extending import overload
 
@@ -34,8 +35,16 @@ def _py_map(f, args, name):
 _gen_cache = {}
 
 
-def _gen_cw_impl(jf, argtys, name):
-    """Generate a Numba impl applying scalar njit function *jf* componentwise."""
+def _is_int(x):
+    return isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_))
+
+
+def _gen_cw_impl(jf, argtys, name, integer=None):
+    """Generate a Numba impl applying scalar njit function *jf* componentwise (or `integer`, the int
+    version, when every argument is an int)."""
+    if integer is not None and all(isinstance(t, types.Integer) for t in argtys):
+        return {1: lambda a0: integer(a0), 2: lambda a0, a1: integer(a0, a1),
+                3: lambda a0, a1, a2: integer(a0, a1, a2)}[len(argtys)]
     ns = {t.n for t in argtys if isinstance(t, VecType)}
     if any(isinstance(t, MatType) for t in argtys):
         raise TypingError(f"{name}({', '.join(map(_tname, argtys))}): matrix not supported")
@@ -81,12 +90,18 @@ def _dual(f):
     return f
 
 
-def _componentwise(name, sfunc, nargs, jfunc=None):
-    """Public built-in: Python dispatcher + one Numba overload."""
+def _componentwise(name, sfunc, nargs, jfunc=None, integer=None):
+    """Public built-in: Python dispatcher + one Numba overload. `integer` is the built-in's int version
+    (GLSL's abs, sign, min, max and clamp have one), used when every argument is an int."""
     jf = jfunc if jfunc is not None else _dual(sfunc)
+
+    def on_ints(args):
+        return integer is not None and all(_is_int(a) for a in args)
 
     if nargs == 1:
         def pyfn(x):
+            if on_ints((x,)):
+                return integer(x)
             if isinstance(x, _Vec):
                 return x._make(sfunc(c) for c in x._c)
             if isinstance(x, _Mat):
@@ -95,21 +110,21 @@ def _componentwise(name, sfunc, nargs, jfunc=None):
 
         @overload(pyfn)
         def _ov(a0):
-            return _gen_cw_impl(jf, (a0,), name)
+            return _gen_cw_impl(jf, (a0,), name, integer)
     elif nargs == 2:
         def pyfn(x, y):
-            return _py_map(sfunc, (x, y), name)
+            return integer(x, y) if on_ints((x, y)) else _py_map(sfunc, (x, y), name)
 
         @overload(pyfn)
         def _ov(a0, a1):
-            return _gen_cw_impl(jf, (a0, a1), name)
+            return _gen_cw_impl(jf, (a0, a1), name, integer)
     else:
         def pyfn(x, y, z):
-            return _py_map(sfunc, (x, y, z), name)
+            return integer(x, y, z) if on_ints((x, y, z)) else _py_map(sfunc, (x, y, z), name)
 
         @overload(pyfn)
         def _ov(a0, a1, a2):
-            return _gen_cw_impl(jf, (a0, a1, a2), name)
+            return _gen_cw_impl(jf, (a0, a1, a2), name, integer)
     pyfn.__name__ = pyfn.__qualname__ = name
     pyfn.__doc__ = f"GLSL {name}, componentwise on vectors, float32."
     pyfn._scalar = sfunc

@@ -60,6 +60,36 @@ def shift_right(a, count):
     return np.int64(a) >> (np.int64(count) & 31)
 
 
+# --- the int versions of abs, sign, min, max and clamp (GLSL 3.30 section 8.3) ---
+
+@register_jitable
+def int_abs(x):
+    return _int32(abs(np.int64(x)))            # abs(INT_MIN) wraps to INT_MIN
+
+
+@register_jitable
+def int_sign(x):
+    x = np.int64(x)
+    return np.int64(1) if x > 0 else (np.int64(-1) if x < 0 else np.int64(0))
+
+
+@register_jitable
+def int_min(x, y):
+    x, y = np.int64(x), np.int64(y)
+    return x if x < y else y
+
+
+@register_jitable
+def int_max(x, y):
+    x, y = np.int64(x), np.int64(y)
+    return x if x > y else y
+
+
+@register_jitable
+def int_clamp(x, low, high):
+    return int_min(int_max(x, low), high)
+
+
 # --- the built-ins that see a float's bits (GLSL 3.30 section 8.3), scalar ---
 
 @intrinsic

@@ -1,4 +1,4 @@
-"""The matrix built-ins: transpose, determinant, inverse, matrixCompMult, in Mesa's operation order
+"""The matrix built-ins: transpose, determinant, inverse, matrixCompMult, outerProduct, in Mesa's operation order
 (builtin_functions.cpp, measured exact; the matrix products themselves are operators, see
 pipeline.shading.types and pipeline.shading.numba_types)."""
 from numba.core.errors import TypingError
@@ -6,8 +6,8 @@ from numba.extending import overload
 
 from .geometric import dot
 from .llvmpipe_math import _fdiv
-from .numba_types import MatType, _tname
-from .types import _ONE, _Mat, _Value, _pyname, mat2, mat3, mat4, vec4
+from .numba_types import MatType, VecType, _tname
+from .types import _ONE, _Mat, _Value, _Vec, _pyname, mat2, mat3, mat4, vec4
 
 def _transpose2(m):
     return mat2(m[0].x, m[1].x, m[0].y, m[1].y)
@@ -148,3 +148,25 @@ def _ov_matcomp(a, b):
     if not (isinstance(a, MatType) and isinstance(b, MatType) and a.n == b.n):
         raise TypingError(f"matrixCompMult({_tname(a)}, {_tname(b)}): expects two same-size matrices")
     return _MATCOMP[a.n]
+
+
+def _outer2(c, r): return mat2(c * r.x, c * r.y)
+def _outer3(c, r): return mat3(c * r.x, c * r.y, c * r.z)
+def _outer4(c, r): return mat4(c * r.x, c * r.y, c * r.z, c * r.w)
+
+
+_OUTER = {2: _outer2, 3: _outer3, 4: _outer4}
+
+
+def outerProduct(c, r):
+    """The matrix c * r^T: column j is c * r[j] (square matrices only: the dialect has no mat2x3)."""
+    if not (isinstance(c, _Vec) and isinstance(r, _Vec) and c.size == r.size):
+        raise TypeError(f"outerProduct({_pyname(c)}, {_pyname(r)}): expects two vectors of one size")
+    return _OUTER[c.size](c, r)
+
+
+@overload(outerProduct)
+def _ov_outer(c, r):
+    if not (isinstance(c, VecType) and isinstance(r, VecType) and c.n == r.n):
+        raise TypingError(f"outerProduct({_tname(c)}, {_tname(r)}): expects two vectors of one size")
+    return _OUTER[c.n]

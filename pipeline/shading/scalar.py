@@ -10,6 +10,7 @@ from numba.core import types
 from numba.extending import overload, register_jitable
 
 from .componentwise import _componentwise
+from .integer import int_abs, int_clamp, int_max, int_min, int_sign
 from .llvmpipe_math import (_ceil, _fabs, _fdiv, _floor, _rint, _s_acos_nir, _s_asin_nir, _s_atan_nir,
                             _s_cos_lp, _s_exp2_lp, _s_exp_lp, _s_log2_lp, _s_log_lp, _s_pow_lp, _s_sin_lp,
                             _s_tan_lp, _sqrt, _trunc)
@@ -120,8 +121,8 @@ exp2 = _componentwise("exp2", _s_exp2_lp, 1)     # ported lp_build_exp2: bit-exa
 log2 = _componentwise("log2", _s_log2_lp, 1)     # ported lp_build_log2_safe: bit-exact
 sqrt = _componentwise("sqrt", _s_sqrt, 1)
 inversesqrt = _componentwise("inversesqrt", _s_inversesqrt, 1)
-abs = _componentwise("abs", _s_abs, 1)
-sign = _componentwise("sign", _s_sign, 1)
+abs = _componentwise("abs", _s_abs, 1, integer=int_abs)
+sign = _componentwise("sign", _s_sign, 1, integer=int_sign)
 floor = _componentwise("floor", _s_floor, 1)
 ceil = _componentwise("ceil", _s_ceil, 1)
 trunc = _componentwise("trunc", _s_trunc, 1)
@@ -129,9 +130,9 @@ round = _componentwise("round", _s_round, 1)
 roundEven = _componentwise("roundEven", _s_round, 1)
 fract = _componentwise("fract", _s_fract, 1)
 mod = _componentwise("mod", _s_mod, 2)
-min = _componentwise("min", _s_min, 2)
-max = _componentwise("max", _s_max, 2)
-clamp = _componentwise("clamp", _s_clamp, 3)
+min = _componentwise("min", _s_min, 2, integer=int_min)
+max = _componentwise("max", _s_max, 2, integer=int_max)
+clamp = _componentwise("clamp", _s_clamp, 3, integer=int_clamp)
 mix = _componentwise("mix", _s_mix, 3)
 step = _componentwise("step", _s_step, 2)
 smoothstep = _componentwise("smoothstep", _s_smoothstep, 3)

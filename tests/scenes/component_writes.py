@@ -31,6 +31,7 @@ def fragment(v: vec3, gl_FragCoord: vec4) -> vec4:
     m[1] = v
     m[2][i] = 0.75
     m[0].yz = vec2(0.3, 0.6)
+    m = m + outerProduct(v, c.xyz) * 0.25
     v = v * 0.5
     return vec4(brighten(m * c.xyz, i), c.w) * 0.5 + vec4(brighten(v, 2), 0.0)
 

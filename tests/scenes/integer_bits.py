@@ -1,8 +1,8 @@
 """32-bit int arithmetic and bit patterns: an integer hash of the pixel (multiplications that wrap, xor,
 shifts both ways, shift counts of 32 and more, which use their low 5 bits, `~`, `&`, `|`), the bits of a
 float (floatBitsToInt) and a float made from bits (intBitsToFloat), isnan and isinf, int // and % with
-negative operands. Each output byte is a whole number over 255, so every bit of the ints shows. One Python
-source: OpenGL draws its translation."""
+negative operands, and abs, sign, min, max and clamp on ints. Each output byte is a whole number over
+255, so every bit of the ints shows. One Python source: OpenGL draws its translation."""
 import numpy as np
 
 from pipeline.glsl import *
@@ -36,6 +36,7 @@ def fragment(v_uv: vec2, gl_FragCoord: vec4) -> vec4:
     steep = 1.0 / (v_uv.y - 0.5)
     flags = (1 if isnan(odd) else 0) + (2 if isinf(steep * steep * steep * 1e30) else 0)
     mixed = (x - 32) // (y % 5 - 2) + (bits >> 9) % (y - 20)
+    mixed += clamp(abs(x - 32) * sign(y - 24), -20, 20) + min(x, y) - max(x, 7)
     r = float(h & 255) / 255.0
     g = float((wide >> 8) & 255) / 255.0
     b = float((bits >> (y % 24)) & 255) / 255.0
