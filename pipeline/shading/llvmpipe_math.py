@@ -389,5 +389,27 @@ def _s_atan_nir(x):
     return s * _lp_sgn(x)
 
 
-for _f in (_lp_sgn, _asin_expr, _s_asin_nir, _s_acos_nir, _s_atan_nir):
+_HUGE = _F32(1e18)
+_QUARTER = _F32(0.25)
+
+
+def _s_atan2_nir(y, x):
+    """nir_atan2 (nir_builtin_builder.c): rotate the left half-plane by pi/2, scale a huge denominator by
+    1/4, tan = |s * scale * (1 / (t * scale))| (1 where |x| == |y|), atan of it plus pi/2 if rotated, the
+    sign from fmin(y, 1 / (t * scale)) < 0. NIR's compares are ordered, fmin is llvmpipe's."""
+    y, x = _daz(y), _daz(x)
+    flip = _ZERO >= x
+    ax = _fabs(x)
+    s = ax if flip else y
+    t = y if flip else ax
+    scale = _QUARTER if _fabs(t) >= _HUGE else _ONE
+    rcp_scaled_t = _fdiv(_ONE, t * scale)
+    tangent = _ONE if ax == _fabs(y) else _fabs((s * scale) * rcp_scaled_t)
+    arc = (_PI_2F if flip else _ZERO) + _s_atan_nir(tangent)
+    smaller = rcp_scaled_t if y != y else (y if rcp_scaled_t != rcp_scaled_t else
+                                         (y if y < rcp_scaled_t else rcp_scaled_t))
+    return -arc if smaller < _ZERO else arc
+
+
+for _f in (_lp_sgn, _asin_expr, _s_asin_nir, _s_acos_nir, _s_atan_nir, _s_atan2_nir):
     _dual(_f)

@@ -2,16 +2,12 @@
 mix/step/smoothstep, sqrt, and the transcendentals. Each is a plain-Python float32 function that is
 also its own Numba implementation (pipeline.shading.componentwise); the transcendentals are the
 llvmpipe ports of pipeline.shading.llvmpipe_math."""
-import ctypes
-import ctypes.util
-
-import numba
 from numba.core import types
 from numba.extending import overload, register_jitable
 
 from .componentwise import _componentwise
 from .integer import int_abs, int_clamp, int_max, int_min, int_sign
-from .llvmpipe_math import (_ceil, _fabs, _fdiv, _floor, _rint, _s_acos_nir, _s_asin_nir, _s_atan_nir,
+from .llvmpipe_math import (_ceil, _fabs, _fdiv, _floor, _rint, _s_acos_nir, _s_asin_nir, _s_atan_nir, _s_atan2_nir,
                             _s_cos_lp, _s_exp2_lp, _s_exp_lp, _s_log2_lp, _s_log_lp, _s_pow_lp, _s_sin_lp,
                             _s_tan_lp, _sqrt, _trunc)
 from .types import _F32, _ONE, _THREE, _TWO, _ZERO
@@ -87,23 +83,6 @@ def _s_smoothstep(e0, e1, x):
     return t * (t * (_THREE - _TWO * t))          # Mesa builtin order (measured)
 
 
-# atan(y, x) is libm's atan2f in both modes: NOT a port of llvmpipe (the only built-in that is not)
-_libm = ctypes.CDLL(ctypes.util.find_library("m") or "libm.so.6")
-_c_atan2f = _libm.atan2f
-_c_atan2f.restype = ctypes.c_float
-_c_atan2f.argtypes = [ctypes.c_float, ctypes.c_float]
-_atan2f = types.ExternalFunction("atan2f", types.float32(types.float32, types.float32))
-
-
-def _s_atan2_libm(y, x):
-    return _F32(_c_atan2f(float(y), float(x)))
-
-
-@numba.njit
-def _s_atan2_libm_jit(y, x):
-    return _atan2f(y, x)
-
-
 radians = _componentwise("radians", _s_radians, 1)
 degrees = _componentwise("degrees", _s_degrees, 1)
 # Defaults = best measured match to llvmpipe (notes/glsl-arithmetic.md):
@@ -113,7 +92,7 @@ tan = _componentwise("tan", _s_tan_lp, 1)        # sin / cos of the ports
 asin = _componentwise("asin", _s_asin_nir, 1)    # GLSL asin_expr polynomial: bit-exact
 acos = _componentwise("acos", _s_acos_nir, 1)    # pi/2 - asin_expr: bit-exact
 _atan1 = _componentwise("atan", _s_atan_nir, 1)  # nir_atan (after opt_algebraic): bit-exact
-_atan2 = _componentwise("atan", _s_atan2_libm, 2, _s_atan2_libm_jit)   # libm: NOT ported
+_atan2 = _componentwise("atan", _s_atan2_nir, 2)  # nir_atan2: bit-exact
 pow = _componentwise("pow", _s_pow_lp, 2)        # ported lp_build_pow: bit-exact
 exp = _componentwise("exp", _s_exp_lp, 1)        # ported lp_build_exp2: bit-exact
 log = _componentwise("log", _s_log_lp, 1)        # ported lp_build_log2_safe * ln2: bit-exact
