@@ -2,6 +2,7 @@
 import numpy as np
 
 from ..compiler.kernel_module import compile_program
+from ..shading.types import array_parts, size
 from ..compiler.link import link
 from ..kernels import fragment_loop
 from .errors import Error, as_bytes
@@ -16,7 +17,9 @@ class _Member:
 
     @property
     def dimension(self):
-        return self._variable.size
+        """Components of one value (of one element, for an array), as moderngl counts them."""
+        parts = array_parts(self._variable.type)
+        return size(parts[0]) if parts else self._variable.size
 
 
 class Uniform(_Member):
@@ -28,7 +31,8 @@ class Uniform(_Member):
 
     @property
     def array_length(self):
-        return 1
+        parts = array_parts(self._variable.type)
+        return parts[1] if parts else 1
 
     @property
     def gl_type(self):
@@ -46,10 +50,14 @@ class Uniform(_Member):
 
     @property
     def value(self):
-        values = tuple(v.item() for v in self._storage)
-        if self._variable.type == "bool":
-            return bool(values[0])
-        return values[0] if len(values) == 1 else values
+        """A number or a tuple, as moderngl gives it; for an array, a list of them, one per element."""
+        element = (array_parts(self._variable.type) or (self._variable.type,))[0]
+        values = [v.item() for v in self._storage]
+        if element == "bool":
+            values = [bool(v) for v in values]
+        width = self.dimension
+        elements = [values[0 + k] if width == 1 else tuple(values[k:k + width]) for k in range(0, len(values), width)]
+        return elements if self.array_length > 1 or "[" in self._variable.type else elements[0]
 
     @value.setter
     def value(self, value):

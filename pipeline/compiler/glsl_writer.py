@@ -14,6 +14,7 @@ import os
 import numpy as np
 
 from ..shading import types as shading_types
+from ..shading.types import array_parts
 from ..shading.qualifiers import discard
 from . import typecheck
 from .builtins import BY_OBJECT, is_reserved
@@ -101,7 +102,7 @@ class _Stage:
             qualifier = _qualifier(self.interpolation.get(variable.name, "smooth")) if kind == "fragment" else ""
             lines.append(f"{qualifier}in {variable.type} {variable.name};")
         for variable in interface.uniforms:
-            lines.append(f"uniform {variable.type} {variable.name};")
+            lines.append(f"uniform {_declared(variable.type, variable.name)};")
         for variable in interface.outputs:
             lines.append(f"{_qualifier(variable.interpolation)}out {variable.type} {variable.name};")
         if kind == "fragment":
@@ -126,6 +127,12 @@ def _root(target):
     while not isinstance(target, ast.Name):
         target = target.value
     return target.id
+
+
+def _declared(type_name, name):
+    """`vec3 name`, or `vec3 name[4]` for an array (GLSL 4.1.9)."""
+    parts = array_parts(type_name)
+    return f"{parts[0]} {name}[{parts[1]}]" if parts else f"{type_name} {name}"
 
 
 def _qualifier(interpolation):
@@ -175,13 +182,13 @@ class _Function:
         header = [f"// {function.__qualname__} ({_where(function)})"]
         if self.kind == "helper":
             returns = types.returns or "void"
-            parameters = ", ".join(f"{t} {self.names[n]}" for n, t in types.parameters)
+            parameters = ", ".join(_declared(t, self.names[n]) for n, t in types.parameters)
             signature = f"{returns} {self.stage.helper_names[function.__name__]}({parameters})"
         else:
             header, signature = [], "void main()"                   # the file's first comment names it
         parameters = dict(types.parameters)
-        body = [f"{_INDENT}{parameters[name]} {self.names[name]} = {name};" for name in self.copied]
-        body += [f"{_INDENT}{types.variables[name]} {self.names[name]};" for name in self.hoisted]
+        body = [f"{_INDENT}{_declared(parameters[name], self.names[name])} = {name};" for name in self.copied]
+        body += [f"{_INDENT}{_declared(types.variables[name], self.names[name])};" for name in self.hoisted]
         body += self.block(types.tree.body, 1)
         if self.kind != "helper" and body and body[-1] == f"{_INDENT}return;":
             body.pop()                                               # main() ends there anyway
@@ -240,7 +247,7 @@ class _Function:
         """`type name = ` where the statement first assigns a variable of the function's body, else `name = `."""
         renamed = self.names[name]
         if self.types.first_assignment.get(name) is statement and name not in self.hoisted + list(self.direct):
-            return f"{self.types.variables[name]} {renamed} = "
+            return f"{_declared(self.types.variables[name], renamed)} = "
         return f"{renamed} = "
 
     def tuple_assignment(self, node, target, value, pad):
@@ -253,7 +260,7 @@ class _Function:
         for element, expression in zip(target.elts, value.elts):
             temporary = self.stage._fresh(f"{_root(element)}_new")
             temporaries.append(temporary)
-            out.append(f"{pad}{self.types.type_of(expression)} {temporary} = {self.expression(expression)};")
+            out.append(f"{pad}{_declared(self.types.type_of(expression), temporary)} = {self.expression(expression)};")
         for element, temporary in zip(target.elts, temporaries):
             out.append(f"{pad}{self.assigned(element, node)}{temporary};")
         return out
@@ -348,6 +355,8 @@ class _Function:
             return (f"{self.expression(node.test, _CONDITIONAL + 1)} ? {self.expression(node.body, _CONDITIONAL + 1)}"
                     f" : {self.expression(node.orelse, _CONDITIONAL)}"), _CONDITIONAL
         if isinstance(node, ast.Call):
+            if isinstance(node.func, ast.Name) and node.func.id == "len" and node.func.id not in self.names:
+                return f"{self.expression(node.args[0], _POSTFIX)}.length()", _POSTFIX
             return f"{self.callee(node)}({', '.join(self.expression(a) for a in node.args)})", _POSTFIX
         raise ShaderCompileError(f"cannot translate {ast.unparse(node)} (line {node.lineno})")
 
@@ -369,6 +378,8 @@ class _Function:
         raise KeyError(name)
 
     def callee(self, node):
+        if typecheck.position(node) in self.types.arrays:
+            return self.types.type_of(node)                          # float[4](...)
         if id(node) in self.types.calls:
             return self.stage.helper_names[self.types.calls[id(node)].function.__name__]
         target = self.resolve(node.func.id)

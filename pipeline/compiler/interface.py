@@ -17,7 +17,6 @@ BUILTIN_INPUTS = {
     "vertex": {"gl_VertexID": "int", "gl_InstanceID": "int"},
     "fragment": {"gl_FragCoord": "vec4", "gl_FrontFacing": "bool"},
 }
-_PYTHON_TYPES = {float: "float", int: "int", bool: "bool"}
 
 # Calls a straight-line fragment shader may make: cheap arithmetic, the same work in every SIMD lane.
 _CHEAP_CALLS = {"vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "float", "dot", "cross", "mix", "clamp", "min",
@@ -27,7 +26,7 @@ _CHEAP_CALLS = {"vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "float", "dot", 
 @dataclass
 class Variable:
     name: str
-    type: str                 # GLSL type name: "float", "vec3", "mat4", "int", "bool"
+    type: str                 # GLSL type name: "float", "vec3", "mat4", "int", "bool", "vec3[4]"
     interpolation: str = "smooth"
 
     @property
@@ -112,11 +111,9 @@ def reachable(function, helpers):
 def _type_name(annotation, where):
     if isinstance(annotation, Qualified):
         raise ShaderCompileError(f"{where}: an interpolation qualifier belongs on the vertex shader's outputs")
-    if annotation in _PYTHON_TYPES:
-        return _PYTHON_TYPES[annotation]
-    for name, glsl_type in shading_types.TYPES.items():
-        if annotation is glsl_type:
-            return name
+    name = shading_types.type_name_of(annotation)
+    if name is not None:
+        return name
     raise ShaderCompileError(f"{where}: {annotation!r} is not a shader type "
                              f"(use float, int, bool, {', '.join(n for n in shading_types.TYPES if n != 'float')})")
 
@@ -145,6 +142,9 @@ def describe(function, kind):
         variable = Variable(parameter.name, _type_name(annotations[parameter.name], f"{where}, {parameter.name}"))
         if parameter.kind == parameter.KEYWORD_ONLY:
             interface.uniforms.append(variable)
+        elif "[" in variable.type:
+            raise ShaderCompileError(f"{where}: input {parameter.name!r} is an array: arrays are uniforms "
+                                     "(keyword-only parameters) or local variables")
         else:
             interface.inputs.append(variable)
     if kind == "vertex":
@@ -158,7 +158,7 @@ def describe(function, kind):
             if isinstance(annotation, Qualified):
                 annotation, interpolation = annotation.type, annotation.interpolation
             type_name = _type_name(annotation, f"{where}, output {name}")
-            if shading_types.is_integer(type_name) or type_name.startswith("mat"):
+            if shading_types.is_integer(type_name) or type_name.startswith("mat") or "[" in type_name:
                 raise ShaderCompileError(f"{where}: varying {name!r} of type {type_name} is not supported "
                                          "(float and vecN varyings only)")
             interface.outputs.append(Variable(name, type_name, interpolation))

@@ -6,8 +6,9 @@ compiler regroups them (reassociate.py). For Numba, a fragment shader's `discard
 `return vec4(0.0), False` and every `return c` `return c, True`. The helper functions of the shader's file
 are rewritten too. Line numbers are kept, so errors and debuggers point into the user's file.
 
-A write to part of a vector or matrix (`c.xz = v`, `c[i] = x`, `m[1][2] = x`, `c.x += 0.5`) becomes an
-assignment of the whole value, rebuilt with that part replaced.
+An array `array(T, N)(a, b, ...)` is the tuple `(a, b, ...)`. A write to part of a vector, matrix or array
+(`c.xz = v`, `c[i] = x`, `m[1][2] = x`, `lights[i].x = 0.5`, `c.x += 0.5`) becomes an assignment of the whole
+value, rebuilt with that part replaced.
 
 The rewritten code refers to objects of the pipeline's (float32, the vector and matrix constructors,
 shading/integer.py's functions) and to temporaries, through names that appear nowhere in the shader's module,
@@ -75,7 +76,7 @@ class _GlslSemantics(ast.NodeTransformer):
 
     def __init__(self, names, types):
         self.names, self.conversions, self.integer_operations = names, types.conversions, types.integer_operations
-        self.written = types.written
+        self.written, self.arrays = types.written, types.arrays
 
     def visit(self, node):
         node = super().visit(node)
@@ -89,6 +90,12 @@ class _GlslSemantics(ast.NodeTransformer):
         if function is not None:
             return _call(self.names[function], [left, right], where)
         return _call(self.names["int_wrap"], [ast.copy_location(ast.BinOp(left, op, right), where)], where)
+
+    def visit_Call(self, node):
+        self.generic_visit(node)
+        if position(node) in self.arrays:              # array(T, N)(a, b, ...): the tuple (a, b, ...)
+            return ast.copy_location(ast.Tuple(node.args, ast.Load()), node)
+        return node
 
     def visit_BinOp(self, node):
         self.generic_visit(node)
@@ -125,7 +132,8 @@ class _GlslSemantics(ast.NodeTransformer):
         value = self._once(node.value, statements, node)
         while not isinstance(target, ast.Name):
             base_type = self.written[position(target.value)]
-            size = int(base_type[-1])
+            array = shading_types.array_parts(base_type)
+            size = array[1] if array else int(base_type[-1])
             parts = [ast.Subscript(_load(target.value), ast.Constant(i), ast.Load()) for i in range(size)]
             if isinstance(target, ast.Attribute):
                 indices = _swizzle(target.attr, size)
@@ -137,7 +145,7 @@ class _GlslSemantics(ast.NodeTransformer):
                     choose = ast.Compare(index, [ast.Eq()], [ast.Constant(i)])
                     parts[i] = value if isinstance(index, ast.Constant) and index.value == i else \
                         parts[i] if isinstance(index, ast.Constant) else ast.IfExp(choose, value, parts[i])
-            value = _call(self.names[base_type], parts, node)
+            value = ast.Tuple(parts, ast.Load()) if array else _call(self.names[base_type], parts, node)
             target = target.value
         statements.append(ast.Assign([ast.Name(target.id, ast.Store())], value))
         return [ast.copy_location(statement, node) for statement in statements]

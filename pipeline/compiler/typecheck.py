@@ -77,6 +77,7 @@ class FunctionTypes:
     converted: set = field(default_factory=set)      # positions of the int expressions GLSL converts to float
     integer_operations: set = field(default_factory=set)  # positions of the int operations that need GLSL's meaning
     written: dict = field(default_factory=dict)      # position of a vector or matrix written in part -> its type
+    arrays: set = field(default_factory=set)         # positions of the array constructions `array(T, N)(...)`
     calls: dict = field(default_factory=dict)        # id(ast.Call) -> FunctionTypes of the helper called
     first_assignment: dict = field(default_factory=dict)  # local name -> the statement that first assigns it
 
@@ -104,6 +105,11 @@ class ShaderTypes:
     def written(self):
         """Position of each vector or matrix written in part (`c.x = ...`, `m[i] = ...`) -> its type."""
         return {k: v for function in (self.shader, *self.helpers) for k, v in function.written.items()}
+
+    @property
+    def arrays(self):
+        """Positions of the array constructions, in the shader and its helpers."""
+        return set().union(self.shader.arrays, *(helper.arrays for helper in self.helpers))
 
     @property
     def integer_operations(self):
@@ -202,14 +208,7 @@ def _annotations(function):
 
 
 def _annotation_type(annotation):
-    if not isinstance(annotation, type):
-        return None
-    if annotation in _CONVERSIONS:
-        return _CONVERSIONS[annotation]
-    for name, cls in shading_types.TYPES.items():
-        if annotation is cls:
-            return name
-    return None
+    return shading_types.type_name_of(annotation)
 
 
 def _value_type(value):
@@ -397,9 +396,10 @@ class _Checker:
             base = self.part(target.value, statement)
             if self.expression(target.slice) != "int":
                 raise self.error(statement.lineno, f"an index is an int, not {self.type_of(target.slice)}")
-            if base not in (*VECTOR_TYPES, *MATRIX_TYPES):
+            parts = shading_types.array_parts(base)
+            if parts is None and base not in (*VECTOR_TYPES, *MATRIX_TYPES):
                 raise self.error(statement.lineno, f"{base} cannot be indexed")
-            result = "float" if base in VECTOR_TYPES else f"vec{base[-1]}"
+            result = parts[0] if parts else "float" if base in VECTOR_TYPES else f"vec{base[-1]}"
         else:
             raise self.error(statement.lineno, f"{ast.unparse(target)} cannot be assigned to")
         if not isinstance(target, ast.Name):
@@ -577,6 +577,12 @@ class _Checker:
         index = self.expression(node.slice)
         if index != "int":
             raise self.error(node.lineno, f"an index is an int, not {index}")
+        parts = shading_types.array_parts(owner)
+        if parts is not None:
+            constant = _constant_int(node.slice)
+            if constant is not None and not 0 <= constant < parts[1]:
+                raise self.error(node.lineno, f"index {constant} is outside {owner} (0 to {parts[1] - 1})")
+            return parts[0]
         if owner in VECTOR_TYPES:
             return "float"
         if owner in MATRIX_TYPES:
@@ -683,6 +689,9 @@ class _Checker:
     def expression_Call(self, node):
         if node.keywords:
             raise self.error(node.lineno, "keyword arguments: GLSL passes arguments by position")
+        array_type = self.array_type(node.func)
+        if array_type is not None:
+            return self.construct_array(array_type, node)
         if not isinstance(node.func, ast.Name):
             if isinstance(node.func, ast.Attribute) and isinstance(node.func.value, ast.Name):
                 owner = self.outer.get(node.func.value.id)
@@ -705,6 +714,10 @@ class _Checker:
             if len(arguments) != 1 or arguments[0] not in ("float", "int", "bool"):
                 raise self.error(node.lineno, f"{name}({', '.join(arguments)}): converts one scalar")
             return result
+        if target is len:
+            if len(arguments) != 1 or shading_types.array_parts(arguments[0]) is None:
+                raise self.error(node.lineno, f"len({', '.join(arguments)}): len() takes an array")
+            return "int"
         if target is discard or target is print:
             raise self.error(node.lineno, f"{name}() is a statement of its own")
         if isinstance(target, Qualified) or getattr(target, "__module__", "") == "pipeline.shading.qualifiers":
@@ -721,6 +734,29 @@ class _Checker:
             raise self.error(node.lineno, f"{name} is defined in another file ({target.__code__.co_filename}): "
                                           "a shader calls helpers of its own file")
         raise self.error(node.lineno, f"{name}() is not a shader function (GLSL has no {name})")
+
+    def array_type(self, node):
+        """The array type `array(T, N)` a call's callee spells, or None if it is not one."""
+        if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id not in self.scope
+                and self.outer.get(node.func.id) is shading_types.array):
+            return None
+        try:
+            return eval(compile(ast.Expression(node), "<array type>", "eval"), self.outer)
+        except Exception as error:
+            raise self.error(node.lineno, f"{ast.unparse(node)}: {error}") from None
+
+    def construct_array(self, array_type, node):
+        element, length = shading_types.array_parts(array_type.glsl_name)
+        if len(node.args) != length:
+            raise self.error(node.lineno, f"{array_type!r}(...) takes {length} values, given {len(node.args)}")
+        for argument in node.args:
+            got = self.expression(argument)
+            if got == "int" and element == "float":
+                self.convert(argument)
+            elif got != element:
+                raise self.error(node.lineno, f"{array_type!r}(...): a value is {got}, not {element}")
+        self.types.arrays.add(position(node))
+        return array_type.glsl_name
 
     def call_builtin(self, builtin, node, arguments):
         found = builtin.result(arguments)

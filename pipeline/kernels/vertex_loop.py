@@ -3,6 +3,7 @@ batch, reading attributes from flat float32/int32 arrays and writing clip positi
 (S, K) as flat float32 arrays, with each vertex's outcode (geometry.clipping.outcode) and window coordinates
 (geometry.viewport.window_of_shaded_vertex), as llvmpipe's draw JIT does. Generated source; its parameters
 are declared in kernels.interface."""
+from ..shading.types import array_parts, size
 from .interface import check_template, user_name
 
 LOOP = check_template('''
@@ -27,8 +28,18 @@ def run_vertex_shader({parameters}):
 
 
 def load_expression(variable, array, index):
-    """Source that reads one shader input of the variable's type from a flat array (bools are int32)."""
-    return f"load_{variable.type}({array}, {index})" if variable.type != "bool" else f"{array}[{index}] != 0"
+    """Source that reads one shader input of the variable's type from a flat array (bools are int32; an array
+    of N values is the tuple of their loads, one after another)."""
+    return _load(variable.type, array, index)
+
+
+def _load(type_name, array, index):
+    parts = array_parts(type_name)
+    if parts is not None:
+        element, length = parts
+        loads = [_load(element, array, f"{index} + {k * size(element)}") for k in range(length)]
+        return f"({', '.join(loads)},)"
+    return f"load_{type_name}({array}, {index})" if type_name != "bool" else f"{array}[{index}] != 0"
 
 
 def uniform_loads(shader, indent):

@@ -376,13 +376,74 @@ _MATS = {2: mat2, 3: mat3, 4: mat4}
 # GLSL type name -> Python annotation (bool is a shader type too, but has no dialect class)
 TYPES = {"float": float32, "int": np.int32, "vec2": vec2, "vec3": vec3, "vec4": vec4,
          "mat2": mat2, "mat3": mat3, "mat4": mat4}
+_SCALAR_NAMES = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int"}
+
+
+def type_name_of(annotation):
+    """The GLSL name of a type as a shader annotates it (float, vec3, array(vec3, 4), ...), or None."""
+    if isinstance(annotation, ArrayType):
+        return annotation.glsl_name
+    if isinstance(annotation, type):
+        if annotation in _SCALAR_NAMES:
+            return _SCALAR_NAMES[annotation]
+        for name, cls in TYPES.items():
+            if annotation is cls:
+                return name
+    return None
+
+
+class ArrayType:
+    """`array(T, N)`: the type of a uniform or local array of N values of T (GLSL's `T name[N]`). Called, it
+    makes an array value, a tuple of N values of T: `array(float, 4)(0.1, 0.2, 0.3, 0.4)`."""
+    __slots__ = ("element", "length", "glsl_name")
+
+    def __init__(self, element, length):
+        element_name = type_name_of(element)
+        if element_name is None:
+            raise TypeError(f"array({element!r}, {length!r}): the element type must be a shader type (float, int, "
+                            "bool, vecN or matN)")
+        if not isinstance(length, (int, np.integer)) or isinstance(length, bool) or length < 1:
+            raise TypeError(f"array({element_name}, {length!r}): the length must be an int of at least 1")
+        self.element, self.length = element, int(length)
+        self.glsl_name = f"{element_name}[{self.length}]"
+
+    def __eq__(self, other):
+        return isinstance(other, ArrayType) and other.glsl_name == self.glsl_name
+
+    def __hash__(self):
+        return hash(self.glsl_name)
+
+    def __repr__(self):
+        return f"array({self.glsl_name.split('[')[0]}, {self.length})"
+
+    def __call__(self, *values):
+        if len(values) != self.length:
+            raise TypeError(f"{self!r}() takes {self.length} values, given {len(values)}")
+        element = self.element
+        return tuple(_f32(v) if element in (float, float32) else v for v in values)
+
+
+def array(element, length):
+    """The type of an array of `length` values of `element` (GLSL 4.1.9)."""
+    return ArrayType(element, length)
+
+
+def array_parts(type_name):
+    """(element type name, length) of an array type name such as "vec3[4]", else None."""
+    if type_name.endswith("]"):
+        element, _, length = type_name[:-1].partition("[")
+        return element, int(length)
+    return None
 
 
 def size(type_name):
-    """Components of a GLSL type: float, int and bool 1, vecN N, matN N*N."""
+    """Components of a GLSL type: float, int and bool 1, vecN N, matN N*N, T[n] n times T's."""
+    parts = array_parts(type_name)
+    if parts is not None:
+        return size(parts[0]) * parts[1]
     return 1 if type_name in ("float", "int", "bool") else TYPES[type_name].size
 
 
 def is_integer(type_name):
-    """True for int and bool: both are stored as int32 (in attribute buffers and uniforms)."""
-    return type_name in ("int", "bool")
+    """True for int and bool (and arrays of them): stored as int32 (in attribute buffers and uniforms)."""
+    return (array_parts(type_name) or (type_name,))[0] in ("int", "bool")

@@ -116,6 +116,15 @@ def fragment_prints(v_color: vec3) -> vec4:
     return vec4(v_color, 1.0)
 
 
+def fragment_array_index_outside(v_color: vec3, *, weights: array(float, 3)) -> vec4:
+    return vec4(v_color, weights[3])  # line 120
+
+
+def fragment_array_of_wrong_length(v_color: vec3) -> vec4:
+    w = array(float, 3)(0.5, 0.25)  # line 124
+    return vec4(v_color, w[0])
+
+
 MISTAKES = {
     "vertex_returns_too_few": (15, "returns 2 values, but its annotation makes it return 3: gl_Position, v_color, v_uv"),
     "vertex_returns_too_many": (19, "returns 3 values, but its annotation makes it return 2: gl_Position, v_color"),
@@ -138,4 +147,6 @@ MISTAKES = {
     "fragment_float_condition": (100, "the condition v_color.x is float; GLSL needs a bool"),
     "fragment_no_return_at_end": (107, "must return a vec4 \\(or discard\\(\\)\\) at the end"),
     "fragment_wrong_builtin_arguments": (111, "dot\\(vec3, float\\): no such built-in; it takes dot\\(T, T\\)"),
+    "fragment_array_index_outside": (120, "index 3 is outside float\\[3\\] \\(0 to 2\\)"),
+    "fragment_array_of_wrong_length": (124, "array\\(float, 3\\)\\(...\\) takes 3 values, given 2"),
 }
