@@ -18,11 +18,11 @@ from .shading.qualifiers import discard, flat, noperspective, smooth
 from .shading.scalar import (abs, acos, asin, atan, ceil, clamp, cos, degrees, exp, exp2, floor, fma, fract,
                              inversesqrt, log, log2, max, min, mix, mod, pow, radians, round, roundEven, sign,
                              sin, smoothstep, sqrt, step, tan, trunc)
-from .shading.types import array, float32, mat2, mat3, mat4, vec2, vec3, vec4
+from .shading.types import array, float32, mat2, mat3, mat4, struct, vec2, vec3, vec4
 
 __all__ = [
     # types
-    "float32", "vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "array",
+    "float32", "vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "array", "struct",
     # angle and trigonometry
     "radians", "degrees", "sin", "cos", "tan", "asin", "acos", "atan",
     # exponential

@@ -101,6 +101,9 @@ class _Stage:
         for variable in interface.attributes:
             qualifier = _qualifier(self.interpolation.get(variable.name, "smooth")) if kind == "fragment" else ""
             lines.append(f"{qualifier}in {variable.type} {variable.name};")
+        for name, cls in self.types.structs.items():
+            members = "".join(f"\n{_INDENT}{_declared(t, m)};" for m, t in cls.glsl_members)
+            lines.append(f"struct {name} {{{members}\n}};")
         for variable in interface.uniforms:
             lines.append(f"uniform {_declared(variable.type, variable.name)};")
         for variable in interface.outputs:
@@ -311,9 +314,11 @@ class _Function:
     # --- expressions ---
 
     def expression(self, node, parent=-1, right=False):
-        text, precedence = self.term(node)
         if typecheck.position(node) in self.types.converted and self.types.type_of(node) == "int":
-            return f"float({text})"
+            if isinstance(node, ast.Constant):
+                return _literal(node.value, "float")                    # 4 where a float goes: 4.0
+            return f"float({self.term(node)[0]})"
+        text, precedence = self.term(node)
         if precedence < parent or (right and precedence == parent):
             return f"({text})"
         return text
@@ -392,4 +397,6 @@ class _Function:
             return "int"
         if target is bool:
             return "bool"
+        if shading_types.is_struct(target):
+            return target.glsl_name
         return next(name for name, cls in shading_types.TYPES.items() if cls is target)

@@ -76,7 +76,7 @@ class _GlslSemantics(ast.NodeTransformer):
 
     def __init__(self, names, types):
         self.names, self.conversions, self.integer_operations = names, types.conversions, types.integer_operations
-        self.written, self.arrays = types.written, types.arrays
+        self.written, self.arrays, self.structs = types.written, types.arrays, types.structs
 
     def visit(self, node):
         node = super().visit(node)
@@ -132,6 +132,13 @@ class _GlslSemantics(ast.NodeTransformer):
         value = self._once(node.value, statements, node)
         while not isinstance(target, ast.Name):
             base_type = self.written[position(target.value)]
+            if base_type in self.structs:                      # light.pos = ...: Light(..., light.colour)
+                members = [name for name, _ in self.structs[base_type].glsl_members]
+                parts = [value if name == target.attr else ast.Attribute(_load(target.value), name, ast.Load())
+                         for name in members]
+                value = _call(self.names[f"struct {base_type}"], parts, node)
+                target = target.value
+                continue
             array = shading_types.array_parts(base_type)
             size = array[1] if array else int(base_type[-1])
             parts = [ast.Subscript(_load(target.value), ast.Constant(i), ast.Load()) for i in range(size)]
@@ -209,9 +216,10 @@ class _PipelineNames:
     OBJECTS = {"float32": np.float32, **{name: getattr(integer, name) for name in integer.__all__},
                **{name: cls for name, cls in shading_types.TYPES.items() if name.startswith(("vec", "mat"))}}
 
-    def __init__(self, namespace, functions):
+    def __init__(self, namespace, functions, structs):
         self.taken = _names_in(namespace, functions)
-        self.names = {stem: _fresh(f"pipeline_{stem}", self.taken) for stem in self.OBJECTS}
+        self.objects = {**self.OBJECTS, **{f"struct {name}": cls for name, cls in structs.items()}}
+        self.names = {stem: _fresh(f"pipeline_{stem.replace(' ', '_')}", self.taken) for stem in self.objects}
 
     def __getitem__(self, stem):
         return self.names[stem]
@@ -220,7 +228,7 @@ class _PipelineNames:
         return _fresh("pipeline_part", self.taken)
 
     def bind(self, namespace):
-        namespace.update({self.names[stem]: value for stem, value in self.OBJECTS.items()})
+        namespace.update({self.names[stem]: value for stem, value in self.objects.items()})
 
 
 def _rewritten(function, kind, names, types, namespace, compiled):
@@ -247,7 +255,7 @@ def _namespace(function, kind, types, compiled, namespace):
     called = {helper.function for helper in types.helpers}
     helpers = {name: helper for name, helper in module_helpers(function).items() if helper in called}
     namespace.update({k: v for k, v in function.__globals__.items() if k not in ("__name__", "__spec__", "__loader__")})
-    names = _PipelineNames(namespace, [function, *helpers.values()])
+    names = _PipelineNames(namespace, [function, *helpers.values()], types.structs)
     names.bind(namespace)
     jit = numba.njit(error_model="numpy") if compiled else (lambda f: f)
     for name, helper in helpers.items():

@@ -94,6 +94,7 @@ def position(node):
 class ShaderTypes:
     shader: FunctionTypes
     helpers: list                               # FunctionTypes of every helper instance, callees first
+    structs: dict = field(default_factory=dict)  # struct name -> @struct class, in order of first use
 
     @property
     def conversions(self):
@@ -129,7 +130,7 @@ def check(interface, debug=False):
     parameters = [(v.name, v.type) for v in interface.inputs + interface.uniforms]
     program = _Program(helpers, debug)
     shader = _Checker(program, interface.function, interface.kind, parameters, interface).run()
-    return ShaderTypes(shader, program.order)
+    return ShaderTypes(shader, program.order, program.structs)
 
 
 def refuse_reserved_names(interface):
@@ -175,6 +176,7 @@ def refuse_recursion(interface):
 class _Program:
     def __init__(self, helpers, debug):
         self.helpers, self.debug = helpers, debug
+        self.structs = {}                       # struct name -> its @struct class
         self.instances = {}                     # (function, argument types) -> FunctionTypes
         self.order = []
 
@@ -232,6 +234,8 @@ class _Checker:
         self.scope = dict(parameters)
         self.returned = []                      # (type, line) of every return
         self.outer = self._outer_values()
+        for annotation in _annotations(function).values():
+            self.register_annotation(annotation, self.tree.lineno)
 
     def _outer_values(self):
         values = dict(self.function.__globals__)
@@ -361,6 +365,7 @@ class _Checker:
         declared = _annotation_type(annotation)
         if declared is None:
             raise self.error(node.lineno, f"{ast.unparse(node.annotation)} is not a shader type")
+        self.register_annotation(annotation, node.lineno)
         if node.target.id in self.scope and self.scope[node.target.id] != declared:
             raise self.error(node.lineno, f"{node.target.id} is {self.scope[node.target.id]}, declared {declared}")
         self.scope[node.target.id] = declared
@@ -383,6 +388,12 @@ class _Checker:
             if target.id not in self.scope:
                 raise self.error(statement.lineno, f"{target.id} is not a variable of the shader: it cannot be written")
             result = self.scope[target.id]
+        elif isinstance(target, ast.Attribute) and self.struct_members(self.part(target.value, statement)) is not None:
+            base = self.part(target.value, statement)
+            members = self.struct_members(base)
+            if target.attr not in members:
+                raise self.error(statement.lineno, f"struct {base} has no member {target.attr!r}")
+            result = members[target.attr]
         elif isinstance(target, ast.Attribute):
             base = self.part(target.value, statement)
             indices = shading_types._swizzle(target.attr, int(base[-1])) if base in VECTOR_TYPES else None
@@ -565,6 +576,12 @@ class _Checker:
                 raise self.error(node.lineno, f"{ast.unparse(node)}: a shader calls the dialect's built-ins, "
                                               f"not {owner.__name__}'s functions")
         owner_type = self.expression(node.value)
+        members = self.struct_members(owner_type)
+        if members is not None:
+            if node.attr not in members:
+                raise self.error(node.lineno, f"struct {owner_type} has no member {node.attr!r} "
+                                              f"(it has {', '.join(members)})")
+            return members[node.attr]
         if owner_type in VECTOR_TYPES:
             indices = shading_types._swizzle(node.attr, int(owner_type[-1]))
             if indices is None:
@@ -714,6 +731,8 @@ class _Checker:
             if len(arguments) != 1 or arguments[0] not in ("float", "int", "bool"):
                 raise self.error(node.lineno, f"{name}({', '.join(arguments)}): converts one scalar")
             return result
+        if shading_types.is_struct(target):
+            return self.construct_struct(target, node, arguments)
         if target is len:
             if len(arguments) != 1 or shading_types.array_parts(arguments[0]) is None:
                 raise self.error(node.lineno, f"len({', '.join(arguments)}): len() takes an array")
@@ -734,6 +753,37 @@ class _Checker:
             raise self.error(node.lineno, f"{name} is defined in another file ({target.__code__.co_filename}): "
                                           "a shader calls helpers of its own file")
         raise self.error(node.lineno, f"{name}() is not a shader function (GLSL has no {name})")
+
+    def register_struct(self, cls, line):
+        for nested in cls.glsl_nested:                      # declared first in GLSL
+            self.register_struct(nested, line)
+        known = self.program.structs.setdefault(cls.glsl_name, cls)
+        if known is not cls:
+            raise self.error(line, f"two different structs are named {cls.glsl_name}")
+        return cls.glsl_name
+
+    def register_annotation(self, annotation, line):
+        element = annotation.element if isinstance(annotation, shading_types.ArrayType) else annotation
+        if shading_types.is_struct(element):
+            self.register_struct(element, line)
+
+    def struct_members(self, type_name):
+        """{member: type} of a struct type the program uses, else None."""
+        cls = self.program.structs.get((shading_types.array_parts(type_name) or (type_name,))[0]) \
+            if type_name and "[" not in type_name else None
+        return dict(cls.glsl_members) if cls is not None else None
+
+    def construct_struct(self, cls, node, arguments):
+        members = cls.glsl_members
+        if len(arguments) != len(members):
+            raise self.error(node.lineno, f"{cls.glsl_name}(...) takes {len(members)} values "
+                                          f"({', '.join(name for name, _ in members)}), given {len(arguments)}")
+        for argument, given, (name, wanted) in zip(node.args, arguments, members):
+            if given == "int" and wanted == "float":
+                self.convert(argument)
+            elif given != wanted:
+                raise self.error(node.lineno, f"{cls.glsl_name}(...): {name} is {wanted}, given {given}")
+        return self.register_struct(cls, node.lineno)
 
     def array_type(self, node):
         """The array type `array(T, N)` a call's callee spells, or None if it is not one."""
@@ -756,6 +806,7 @@ class _Checker:
             elif got != element:
                 raise self.error(node.lineno, f"{array_type!r}(...): a value is {got}, not {element}")
         self.types.arrays.add(position(node))
+        self.register_annotation(array_type, node.lineno)
         return array_type.glsl_name
 
     def call_builtin(self, builtin, node, arguments):

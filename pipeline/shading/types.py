@@ -380,8 +380,8 @@ _SCALAR_NAMES = {float: "float", int: "int", bool: "bool", np.float32: "float", 
 
 
 def type_name_of(annotation):
-    """The GLSL name of a type as a shader annotates it (float, vec3, array(vec3, 4), ...), or None."""
-    if isinstance(annotation, ArrayType):
+    """The GLSL name of a type as a shader annotates it (float, vec3, array(vec3, 4), a @struct), or None."""
+    if isinstance(annotation, ArrayType) or is_struct(annotation):
         return annotation.glsl_name
     if isinstance(annotation, type):
         if annotation in _SCALAR_NAMES:
@@ -421,6 +421,35 @@ class ArrayType:
             raise TypeError(f"{self!r}() takes {self.length} values, given {len(values)}")
         element = self.element
         return tuple(_f32(v) if element in (float, float32) else v for v in values)
+
+
+def struct(cls):
+    """`@struct` over a class whose annotations are its members, in order (GLSL 4.1.8): the type of a local,
+    a helper's parameter or result, an array element. Its values are named tuples, built as
+    `Light(pos, colour)` and read as `light.pos`; `light.pos = ...` rebuilds the value (in both modes)."""
+    import collections
+    import inspect
+    members, nested = [], []
+    for name, annotation in inspect.get_annotations(cls, eval_str=True).items():
+        member_type = type_name_of(annotation)
+        if member_type is None:
+            raise TypeError(f"struct {cls.__name__}: member {name} is {annotation!r}, not a shader type")
+        members.append((name, member_type))
+        element = annotation.element if isinstance(annotation, ArrayType) else annotation
+        if is_struct(element):
+            nested.append(element)
+    if not members:
+        raise TypeError(f"struct {cls.__name__} has no members (annotate them: `pos: vec3`)")
+    value_type = collections.namedtuple(cls.__name__, [name for name, _ in members])
+    value_type.__module__, value_type.__qualname__ = cls.__module__, cls.__qualname__
+    value_type.__doc__ = cls.__doc__
+    value_type.glsl_name, value_type.glsl_members = cls.__name__, tuple(members)
+    value_type.glsl_nested = tuple(nested)            # the structs among its members' types
+    return value_type
+
+
+def is_struct(annotation):
+    return isinstance(annotation, type) and hasattr(annotation, "glsl_members")
 
 
 def array(element, length):
