@@ -1,6 +1,7 @@
 """moderngl.Program with its Uniform and Attribute members: a linked, compiled pair of Python shaders."""
 import numpy as np
 
+from ..compiler.interface import Variable
 from ..compiler.kernel_module import compile_program
 from ..shading.types import array_parts, size
 from ..compiler.link import link
@@ -90,7 +91,14 @@ class Program:
         # what the stage loops take: each shader's uniform arrays, in its order (kernels.interface)
         self._uniform_arrays = tuple(tuple(self._uniform_storage[v.name] for v in shader.uniforms)
                                      for shader in (linked.vertex, linked.fragment))
-        self._members = {name: Uniform(name, v, self._uniform_storage[name]) for name, v in linked.uniforms.items()}
+        self._members = {}
+        for name, v in linked.uniforms.items():      # a struct uniform's members are uniforms of their own (GL)
+            for leaf, type_name, offset in v.leaves:
+                leaf_variable = Variable(leaf, type_name)
+                storage = self._uniform_storage[name][offset:offset + leaf_variable.size]
+                if v.struct is not None and leaf_variable.is_integer:
+                    storage = storage.view(np.int32)
+                self._members[leaf] = Uniform(leaf, leaf_variable, storage)
         self._attributes = {v.name: v for v in linked.vertex.attributes}
         for location, v in enumerate(linked.vertex.attributes):
             self._members[v.name] = Attribute(v.name, v, location)

@@ -28,14 +28,30 @@ class Variable:
     name: str
     type: str                 # GLSL type name: "float", "vec3", "mat4", "int", "bool", "vec3[4]"
     interpolation: str = "smooth"
+    struct: object = None     # the @struct class of a struct uniform (or of its elements, for an array)
 
     @property
     def size(self):
+        if self.struct is not None:
+            return self.struct.glsl_size * (shading_types.array_parts(self.type) or (None, 1))[1]
         return shading_types.size(self.type)
 
     @property
     def is_integer(self):
-        return shading_types.is_integer(self.type)
+        """Stored as int32 (a struct is stored as float32, its ints as their bits)."""
+        return self.struct is None and shading_types.is_integer(self.type)
+
+    @property
+    def leaves(self):
+        """(name, type, offset) of each value OpenGL gives a location: the variable itself, or a struct's
+        members (`light.pos`, `lights[1].pos`), with their offsets in its flat storage."""
+        if self.struct is None:
+            return [(self.name, self.type, 0)]
+        parts = shading_types.array_parts(self.type)
+        if parts is None:
+            return shading_types.struct_leaves(self.struct, self.name)
+        return [leaf for k in range(parts[1])
+                for leaf in shading_types.struct_leaves(self.struct, f"{self.name}[{k}]", k * self.struct.glsl_size)]
 
 
 @dataclass
@@ -139,7 +155,14 @@ def describe(function, kind):
             continue
         if parameter.name not in annotations:
             raise ShaderCompileError(f"{where}: parameter {parameter.name!r} needs a type annotation")
-        variable = Variable(parameter.name, _type_name(annotations[parameter.name], f"{where}, {parameter.name}"))
+        annotation = annotations[parameter.name]
+        variable = Variable(parameter.name, _type_name(annotation, f"{where}, {parameter.name}"))
+        element = annotation.element if isinstance(annotation, shading_types.ArrayType) else annotation
+        if shading_types.is_struct(element):
+            if parameter.kind != parameter.KEYWORD_ONLY:
+                raise ShaderCompileError(f"{where}: input {parameter.name!r} is a struct: structs are uniforms "
+                                         "(keyword-only parameters) or local variables")
+            variable.struct = element
         if parameter.kind == parameter.KEYWORD_ONLY:
             interface.uniforms.append(variable)
         elif "[" in variable.type:

@@ -25,6 +25,7 @@ CACHE_DIR = Path(os.environ.get("PIPELINE_CACHE_DIR", PACKAGE.parent / ".cache")
 KERNEL_SOURCES = ("compiler", "kernels", "shading", "geometry", "raster", "fragment", "glsl.py")
 
 _registry = {}   # module key -> (vertex dispatcher, fragment dispatcher), read by the generated modules
+_struct_registry = {}   # module key -> the program's uniform struct classes, read by the generated modules
 
 IMPORTS = """\
 import numpy as np
@@ -41,7 +42,7 @@ from pipeline.geometry.viewport import window_of_shaded_vertex
 from pipeline.fragment.pixel_formats import to_z24, pack_unorm8
 from pipeline.fragment.depth_test import passes
 from pipeline.fragment.output_merge import merge
-from pipeline.compiler.kernel_module import registered_shaders
+from pipeline.compiler.kernel_module import registered_shaders, registered_structs
 """
 
 
@@ -69,6 +70,11 @@ def registered_shaders(key):
     return _registry[key]
 
 
+def registered_structs(key):
+    """The program's uniform struct classes (link.Program.uniform_structs), for the generated loops."""
+    return _struct_registry[key]
+
+
 @dataclass
 class CompiledProgram:
     program: object               # compiler.link.Program
@@ -90,6 +96,8 @@ def _module_source(program, key, variant):
         f'variant: {variant}"""',
         IMPORTS,
         f"vertex_shader, fragment_shader = registered_shaders({key!r})",
+        *([f"{', '.join(name for name, _ in vertex_loop.struct_names(program).values())}, = "
+           f"registered_structs({key!r})"] if program.uniform_structs else []),
         vertex_loop.generate(program, interface.vertex_kernel(program)),
         fragment_loop.generate(program, interface.fragment_kernel(program), variant),
     ])
@@ -106,6 +114,7 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW):
         _file_digest(program.fragment.function), program.fragment.function.__qualname__, variant,
     ]).encode()).hexdigest()[:24]
     name = f"program_{key}"
+    _struct_registry[key] = _struct_registry[key + "-debug"] = tuple(program.uniform_structs)
     if debug:
         namespace = {"__name__": f"pipeline_debug_{name}"}
         _registry[key + "-debug"] = (python_shader(program.vertex, vertex_types),

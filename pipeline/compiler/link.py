@@ -17,6 +17,22 @@ class Program:
     uniforms: dict                # name -> Variable (vertex and fragment together)
 
     @cached_property
+    def uniform_structs(self):
+        """The @struct classes the uniforms are built from (nested ones too), in a fixed order: the generated
+        loops construct them (kernels.vertex_loop), under names made from their index."""
+        found = {}
+
+        def add(cls):
+            for nested in cls.glsl_nested:
+                add(nested)
+            found.setdefault(cls.glsl_name, cls)
+
+        for variable in self.vertex.uniforms + self.fragment.uniforms:
+            if variable.struct is not None:
+                add(variable.struct)
+        return list(found.values())
+
+    @cached_property
     def varying_offsets(self):
         offsets, offset = {}, 0
         for variable in self.varyings:

@@ -238,7 +238,7 @@ def generate(program, interface, variant=DRAW):
     return LOOP.format(
         parameters=interface.parameter_list,
         shading=shading,
-        uniform_loads=uniform_loads(shader, "    "),
+        uniform_loads=uniform_loads(program, shader, "    "),
         plane_defaults="\n".join(code["defaults"]) or "            pass",
         plane_setup="\n".join(code["setup"]) or "                        pass",
         span_arrays="\n".join(code["span_arrays"]) or "        pass",

@@ -27,24 +27,44 @@ def run_vertex_shader({parameters}):
 ''')
 
 
-def load_expression(variable, array, index):
+def load_expression(variable, array, index, structs=None):
     """Source that reads one shader input of the variable's type from a flat array (bools are int32; an array
-    of N values is the tuple of their loads, one after another)."""
-    return _load(variable.type, array, index)
+    of N values is the tuple of their loads, one after another; a struct, built by the generated name
+    `structs` gives its class, from its members' loads, ints as float32 bits)."""
+    return _load(variable.type, array, index, {} if structs is None else structs, bits=variable.struct is not None)
 
 
-def _load(type_name, array, index):
+def _load(type_name, array, index, structs, bits):
     parts = array_parts(type_name)
     if parts is not None:
         element, length = parts
-        loads = [_load(element, array, f"{index} + {k * size(element)}") for k in range(length)]
+        width = structs[element][1].glsl_size if element in structs else size(element)
+        loads = [_load(element, array, f"{index} + {k * width}", structs, bits) for k in range(length)]
         return f"({', '.join(loads)},)"
+    if type_name in structs:
+        name, cls = structs[type_name]
+        nested = {n.glsl_name: n for n in cls.glsl_nested}
+        loads, offset = [], 0
+        for _, member_type in cls.glsl_members:
+            loads.append(_load(member_type, array, f"{index} + {offset}", structs, bits))
+            element, length = array_parts(member_type) or (member_type, 1)
+            offset += (nested[element].glsl_size if element in nested else size(element)) * length
+        return f"{name}({', '.join(loads)})"
+    if type_name in ("int", "bool") and bits:
+        return f"load_int_bits({array}, {index})" + (" != 0" if type_name == "bool" else "")
     return f"load_{type_name}({array}, {index})" if type_name != "bool" else f"{array}[{index}] != 0"
 
 
-def uniform_loads(shader, indent):
+def struct_names(program):
+    """struct name -> (its name in the generated module, its class), for the program's uniform structs."""
+    return {cls.glsl_name: (user_name("struct", i), cls) for i, cls in enumerate(program.uniform_structs)}
+
+
+def uniform_loads(program, shader, indent):
     """Each uniform's value, loaded once before the loop: user_uniform_value<i>."""
-    return "\n".join(f"{indent}{user_name('uniform_value', i)} = {load_expression(v, user_name('uniform', i), 0)}"
+    structs = struct_names(program)
+    return "\n".join(f"{indent}{user_name('uniform_value', i)} = "
+                     f"{load_expression(v, user_name('uniform', i), 0, structs)}"
                      for i, v in enumerate(shader.uniforms)) or f"{indent}pass"
 
 
@@ -66,7 +86,7 @@ def generate(program, interface):
     results = ["p"] + [user_name("varying", i) for i in range(len(program.varyings))]
     stores = [f"        store_{v.type}(out_varyings, s * width + {offset}, {user_name('varying', i)})"
               for i, (v, offset) in enumerate(zip(program.varyings, program.varying_offsets.values()))]
-    return LOOP.format(parameters=interface.parameter_list, uniform_loads=uniform_loads(shader, "    "),
+    return LOOP.format(parameters=interface.parameter_list, uniform_loads=uniform_loads(program, shader, "    "),
                        varying_width=program.varying_width, attribute_loads="\n".join(loads) or "        pass",
                        results=", ".join(results) if len(results) > 1 else "p",
                        shader_arguments=", ".join(arguments), varying_stores="\n".join(stores) or "        pass")

@@ -6,15 +6,17 @@ import numpy as np
 # imported for their Numba registrations: a kernel importing only this module still has every built-in
 from . import geometric, matrices, scalar  # noqa: F401
 from .componentwise import _dual
+from .integer import floatBitsToInt
 from .types import float32, mat2, mat3, mat4, vec2, vec3, vec4
 
-__all__ = ["load_float", "load_int", "load_vec2", "load_vec3", "load_vec4", "load_mat2", "load_mat3", "load_mat4",
+__all__ = ["load_float", "load_int", "load_int_bits", "load_vec2", "load_vec3", "load_vec4", "load_mat2", "load_mat3", "load_mat4",
            "store_float", "store_int", "store_vec2", "store_vec3", "store_vec4", "store_mat2", "store_mat3",
            "store_mat4"]
 
 
 def load_float(a, i): return float32(a[i])
 def load_int(a, i): return np.int32(a[i])
+def load_int_bits(a, i): return floatBitsToInt(a[i])       # an int member of a struct uniform
 def load_vec2(a, i): return vec2(a[i], a[i + 1])
 def load_vec3(a, i): return vec3(a[i], a[i + 1], a[i + 2])
 def load_vec4(a, i): return vec4(a[i], a[i + 1], a[i + 2], a[i + 3])
@@ -76,7 +78,7 @@ def store_mat4(a, i, m):
     store_vec4(a, i + 12, m[3])
 
 
-for _f in (load_float, load_int, load_vec2, load_vec3, load_vec4, load_mat2, load_mat3,
+for _f in (load_float, load_int, load_int_bits, load_vec2, load_vec3, load_vec4, load_mat2, load_mat3,
            load_mat4, store_float, store_int, store_vec2, store_vec3, store_vec4,
            store_mat2, store_mat3, store_mat4):
     _dual(_f)

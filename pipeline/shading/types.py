@@ -445,7 +445,35 @@ def struct(cls):
     value_type.__doc__ = cls.__doc__
     value_type.glsl_name, value_type.glsl_members = cls.__name__, tuple(members)
     value_type.glsl_nested = tuple(nested)            # the structs among its members' types
+    sizes = {n.glsl_name: n.glsl_size for n in nested}
+    value_type.glsl_size = sum(_size_with(member_type, sizes) for _, member_type in members)
     return value_type
+
+
+def _size_with(type_name, struct_sizes):
+    parts = array_parts(type_name)
+    if parts is not None:
+        return _size_with(parts[0], struct_sizes) * parts[1]
+    return struct_sizes[type_name] if type_name in struct_sizes else size(type_name)
+
+
+def struct_leaves(cls, prefix, offset=0):
+    """The (name, type, offset) of every value a uniform of struct `cls` holds, as OpenGL names them
+    (`light.pos`, `lights[1].material.shine`; an array of plain values is one leaf, `light.weights`), with
+    its offset in the uniform's flat storage."""
+    leaves = []
+    nested = {n.glsl_name: n for n in cls.glsl_nested}
+    for name, member_type in cls.glsl_members:
+        element, length = array_parts(member_type) or (member_type, None)
+        if element in nested:
+            for k in range(length or 1):
+                index = f"[{k}]" if length else ""
+                leaves += struct_leaves(nested[element], f"{prefix}.{name}{index}", offset)
+                offset += nested[element].glsl_size
+        else:
+            leaves.append((f"{prefix}.{name}", member_type, offset))
+            offset += size(member_type)
+    return leaves
 
 
 def is_struct(annotation):

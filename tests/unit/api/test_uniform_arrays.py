@@ -1,5 +1,6 @@
-"""Uniform arrays behave as moderngl's: named without [0], array_length, dimension per element, .value a list
-of elements, write(bytes) of every element, packed."""
+"""Uniform arrays and struct uniforms behave as moderngl's: an array named without [0], array_length, dimension
+per element, .value a list of elements, write(bytes) of every element, packed; a struct uniform is its
+members, each a uniform named as OpenGL names it (sun.material.shine, lamps[1].colour)."""
 import numpy as np
 import pytest
 
@@ -7,6 +8,7 @@ from pipeline.tools.scene import load_scene
 from tests.helpers import SCENES, on_both
 
 ARRAYS = load_scene(SCENES / "arrays.py")
+STRUCTS = load_scene(SCENES / "struct_uniforms.py")
 
 
 def _program(ctx):
@@ -23,6 +25,23 @@ def test_uniform_arrays_read_and_write_as_in_moderngl():
         return [(name, prog[name].array_length, prog[name].dimension,
                  np.asarray(prog[name].value, dtype=np.float64).round(6).tolist(), len(prog[name].read()))
                 for name in ("light_pos", "light_color", "weights")]
+
+    emulated, expected = on_both(members)
+    assert emulated == expected
+
+
+@pytest.mark.gl
+def test_struct_uniforms_are_their_members_as_in_moderngl():
+    def members(ctx):
+        from pipeline.tools.scene import program_pair
+        prog = program_pair(ctx, python=(STRUCTS.vertex, STRUCTS.fragment),
+                            glsl=(STRUCTS.VERTEX_GLSL, STRUCTS.FRAGMENT_GLSL))
+        prog["sun.bands"].value = 7
+        prog["sun.enabled"].value = True
+        prog["lamps[1].colour"].value = (0.5, 0.25, 1.0)
+        names = sorted(name for name in prog if "." in name)
+        return names, [(prog[n].dimension, prog[n].array_length) for n in names], \
+            prog["sun.bands"].value, prog["sun.enabled"].value, prog["lamps[1].colour"].value
 
     emulated, expected = on_both(members)
     assert emulated == expected
