@@ -9,20 +9,23 @@ Python mode runs (so operation order cannot diverge). The arithmetic follows Mes
 measured in notes/glsl-arithmetic.md. The implementation lives in pipeline.shading (see its
 docstring); kernel plumbing such as load_* / store_* is in pipeline.shading.storage, not here.
 
-The built-ins shadow Python's abs, min, max, round and pow in a module that star-imports this one.
+The built-ins shadow Python's abs, min, max, round, pow, any and all in a module that star-imports this one
+(any and all still take Python iterables).
 """
 from .shading.integer import floatBitsToInt, intBitsToFloat, isinf, isnan
 from .shading.geometric import cross, distance, dot, faceforward, length, normalize, reflect, refract
 from .shading.matrices import determinant, inverse, matrixCompMult, outerProduct, transpose
 from .shading.qualifiers import discard, flat, noperspective, smooth
+from .shading.relational import (all, any, equal, greaterThan, greaterThanEqual, lessThan, lessThanEqual, not_,
+                                 notEqual)
 from .shading.scalar import (abs, acos, asin, atan, ceil, clamp, cos, degrees, exp, exp2, floor, fma, fract,
                              inversesqrt, log, log2, max, min, mix, mod, pow, radians, round, roundEven, sign,
                              sin, smoothstep, sqrt, step, tan, trunc)
-from .shading.types import array, float32, mat2, mat3, mat4, struct, vec2, vec3, vec4
+from .shading.types import array, bvec2, bvec3, bvec4, float32, mat2, mat3, mat4, struct, vec2, vec3, vec4
 
 __all__ = [
     # types
-    "float32", "vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "array", "struct",
+    "float32", "vec2", "vec3", "vec4", "bvec2", "bvec3", "bvec4", "mat2", "mat3", "mat4", "array", "struct",
     # angle and trigonometry
     "radians", "degrees", "sin", "cos", "tan", "asin", "acos", "atan",
     # exponential
@@ -33,6 +36,8 @@ __all__ = [
     "isnan", "isinf", "floatBitsToInt", "intBitsToFloat",
     # geometric
     "length", "distance", "dot", "cross", "normalize", "faceforward", "reflect", "refract",
+    # vector relational
+    "lessThan", "lessThanEqual", "greaterThan", "greaterThanEqual", "equal", "notEqual", "any", "all", "not_",
     # matrices
     "transpose", "determinant", "inverse", "matrixCompMult", "outerProduct",
     # interpolation qualifiers and discard

@@ -7,6 +7,7 @@ A signature is a tuple of parameter patterns and a result pattern:
   "f"  float      "i"  int      "b"  bool (a result)      "v3"  vec3
   "M"  mat2, mat3 or mat4, the same type wherever M appears in one call
   "V"  vec2, vec3 or vec4, the same wherever V appears ("outer": the square matrix of V's size)
+  "B"  bvec2, bvec3 or bvec4, the same wherever B appears ("BV": the bvec of V's or B's size)
 An int argument where a float is expected is converted (GLSL 3.30 section 4.1.10, implicit conversions).
 """
 from dataclasses import dataclass
@@ -46,6 +47,7 @@ class Builtin:
 
 _FIXED = {"f": "float", "i": "int", "b": "bool", "v3": "vec3"}
 VECTOR_TYPES = ("vec2", "vec3", "vec4")
+BOOL_VECTOR_TYPES = ("bvec2", "bvec3", "bvec4")
 
 
 def _bind(parameters, arguments):
@@ -58,11 +60,13 @@ def _bind(parameters, arguments):
             if argument != _FIXED[pattern]:
                 return None
         else:
-            allowed = {"T": FLOAT_TYPES, "M": MATRIX_TYPES, "V": VECTOR_TYPES}[pattern]
+            allowed = {"T": FLOAT_TYPES, "M": MATRIX_TYPES, "V": VECTOR_TYPES, "B": BOOL_VECTOR_TYPES}[pattern]
             if argument not in allowed or generic.setdefault(pattern, argument) != argument:
                 return None
     if "V" in generic:
-        generic["outer"] = f"mat{generic['V'][-1]}"
+        generic["outer"], generic["BV"] = f"mat{generic['V'][-1]}", f"bvec{generic['V'][-1]}"
+    if "B" in generic:
+        generic["BV"] = generic["B"]
     return generic, converted
 
 
@@ -100,6 +104,11 @@ BUILTINS = {
     **_declare(((("T", "T", "T"), "T"),), "faceforward"),
     **_declare(_T2, "reflect"),
     **_declare(((("T", "T", "f"), "T"),), "refract"),
+    # vector relational (8.6)
+    **_declare(((("V", "V"), "BV"),), "lessThan", "lessThanEqual", "greaterThan", "greaterThanEqual"),
+    **_declare(((("V", "V"), "BV"), (("B", "B"), "BV")), "equal", "notEqual"),
+    **_declare(((("B",), "b"),), "any", "all"),
+    "not_": Builtin("not_", ((("B",), "BV"),), glsl_name="not"),
     # matrix (8.5)
     **_declare(((("M",), "M"),), "transpose", "inverse"),
     **_declare(((("M",), "f"),), "determinant"),

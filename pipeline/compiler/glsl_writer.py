@@ -399,4 +399,5 @@ class _Function:
             return "bool"
         if shading_types.is_struct(target):
             return target.glsl_name
-        return next(name for name, cls in shading_types.TYPES.items() if cls is target)
+        return next(name for name, cls in {**shading_types.TYPES, **shading_types.BOOL_VECTORS}.items()
+                    if cls is target)

@@ -157,6 +157,9 @@ def describe(function, kind):
             raise ShaderCompileError(f"{where}: parameter {parameter.name!r} needs a type annotation")
         annotation = annotations[parameter.name]
         variable = Variable(parameter.name, _type_name(annotation, f"{where}, {parameter.name}"))
+        if variable.type.startswith("bvec"):
+            raise ShaderCompileError(f"{where}: {parameter.name!r} is a {variable.type}: bvec attributes and uniforms "
+                                     "are not supported yet (bvecs are values of shader code)")
         element = annotation.element if isinstance(annotation, shading_types.ArrayType) else annotation
         if shading_types.is_struct(element):
             if parameter.kind != parameter.KEYWORD_ONLY:

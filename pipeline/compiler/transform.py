@@ -214,7 +214,8 @@ class _PipelineNames:
     """The names the rewritten code binds the pipeline's objects to, and its temporaries: none of them appears
     in the shader's module."""
     OBJECTS = {"float32": np.float32, **{name: getattr(integer, name) for name in integer.__all__},
-               **{name: cls for name, cls in shading_types.TYPES.items() if name.startswith(("vec", "mat"))}}
+               **{name: cls for name, cls in shading_types.TYPES.items() if name.startswith(("vec", "mat"))},
+               **shading_types.BOOL_VECTORS}
 
     def __init__(self, namespace, functions, structs):
         self.taken = _names_in(namespace, functions)

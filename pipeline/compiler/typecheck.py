@@ -22,7 +22,9 @@ from .errors import ShaderCompileError, located
 from .interface import module_helpers, source_tree
 
 VECTOR_TYPES = ("vec2", "vec3", "vec4")
-_CONSTRUCTORS = {id(cls): name for name, cls in shading_types.TYPES.items() if name not in ("float", "int")}
+_CONSTRUCTORS = {id(cls): name for name, cls in {**shading_types.TYPES, **shading_types.BOOL_VECTORS}.items()
+                 if name not in ("float", "int")}
+BOOL_VECTOR_TYPES = tuple(shading_types.BOOL_VECTORS)
 _CONVERSIONS = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int"}
 _OPERATORS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.FloorDiv: "//", ast.Mod: "%",
               ast.Pow: "**", ast.MatMult: "@", ast.BitAnd: "&", ast.BitOr: "|", ast.BitXor: "^",
@@ -396,21 +398,24 @@ class _Checker:
             result = members[target.attr]
         elif isinstance(target, ast.Attribute):
             base = self.part(target.value, statement)
-            indices = shading_types._swizzle(target.attr, int(base[-1])) if base in VECTOR_TYPES else None
+            vectors = VECTOR_TYPES + BOOL_VECTOR_TYPES
+            indices = shading_types._swizzle(target.attr, int(base[-1])) if base in vectors else None
             if indices is None:
                 raise self.error(statement.lineno, f"{base} has no component or swizzle {target.attr!r}")
             if len(set(indices)) != len(indices):
                 raise self.error(statement.lineno, f"the swizzle {target.attr!r} names a component twice: it cannot "
                                                    "be written")
-            result = "float" if len(indices) == 1 else f"vec{len(indices)}"
+            prefix = "b" if base in BOOL_VECTOR_TYPES else ""
+            result = ("bool" if prefix else "float") if len(indices) == 1 else f"{prefix}vec{len(indices)}"
         elif isinstance(target, ast.Subscript):
             base = self.part(target.value, statement)
             if self.expression(target.slice) != "int":
                 raise self.error(statement.lineno, f"an index is an int, not {self.type_of(target.slice)}")
             parts = shading_types.array_parts(base)
-            if parts is None and base not in (*VECTOR_TYPES, *MATRIX_TYPES):
+            if parts is None and base not in (*VECTOR_TYPES, *MATRIX_TYPES, *BOOL_VECTOR_TYPES):
                 raise self.error(statement.lineno, f"{base} cannot be indexed")
-            result = parts[0] if parts else "float" if base in VECTOR_TYPES else f"vec{base[-1]}"
+            result = parts[0] if parts else "float" if base in VECTOR_TYPES else \
+                "bool" if base in BOOL_VECTOR_TYPES else f"vec{base[-1]}"
         else:
             raise self.error(statement.lineno, f"{ast.unparse(target)} cannot be assigned to")
         if not isinstance(target, ast.Name):
@@ -582,11 +587,12 @@ class _Checker:
                 raise self.error(node.lineno, f"struct {owner_type} has no member {node.attr!r} "
                                               f"(it has {', '.join(members)})")
             return members[node.attr]
-        if owner_type in VECTOR_TYPES:
+        if owner_type in VECTOR_TYPES + BOOL_VECTOR_TYPES:
             indices = shading_types._swizzle(node.attr, int(owner_type[-1]))
             if indices is None:
                 raise self.error(node.lineno, f"{owner_type} has no component or swizzle {node.attr!r}")
-            return "float" if len(indices) == 1 else f"vec{len(indices)}"
+            prefix = "b" if owner_type in BOOL_VECTOR_TYPES else ""
+            return ("bool" if prefix else "float") if len(indices) == 1 else f"{prefix}vec{len(indices)}"
         raise self.error(node.lineno, f"{owner_type} has no attribute {node.attr!r}")
 
     def expression_Subscript(self, node):
@@ -600,6 +606,8 @@ class _Checker:
             if constant is not None and not 0 <= constant < parts[1]:
                 raise self.error(node.lineno, f"index {constant} is outside {owner} (0 to {parts[1] - 1})")
             return parts[0]
+        if owner in BOOL_VECTOR_TYPES:
+            return "bool"
         if owner in VECTOR_TYPES:
             return "float"
         if owner in MATRIX_TYPES:
@@ -828,10 +836,12 @@ class _Checker:
         for argument in arguments:
             if argument in ("float", "int", "bool"):
                 kinds.append(("s", 1))
-            elif argument in VECTOR_TYPES:
+            elif argument in VECTOR_TYPES + BOOL_VECTOR_TYPES:
                 kinds.append(("v", int(argument[-1])))
             else:
                 kinds.append(("m", int(argument[-1]) ** 2))
+        if any(a in MATRIX_TYPES for a in arguments) and type_name in BOOL_VECTOR_TYPES:
+            raise self.error(node.lineno, f"{type_name}({', '.join(arguments)}): a bvec is built from scalars and vectors")
         is_matrix = type_name in MATRIX_TYPES
         try:
             shading_types._ctor_plan(type_name, int(type_name[-1]), is_matrix, kinds)

@@ -13,7 +13,7 @@ from numba.core.typing.templates import (AbstractTemplate, AttributeTemplate, in
 from numba.extending import NativeValue, box, models, register_model, typeof_impl, unbox
 
 from ..kernels import jit  # noqa: F401  (before anything compiles: process-unique function names)
-from .types import _MATS, _VECS, _Value, _ctor_plan, _swizzle, mat2, mat3, mat4, vec2, vec3, vec4
+from .types import _BVECS, _MATS, _VECS, _Value, _ctor_plan, _swizzle, mat2, mat3, mat4, vec2, vec3, vec4
 
 # ---------------------------------------------------------------------------
 # Numba types
@@ -37,6 +37,20 @@ class MatType(types.Type):
         super().__init__(name=f"mat{n}")
 
 
+class BVecType(types.Type):
+    def __init__(self, n):
+        self.n = n
+        self.size = n
+        self.pycls = _BVECS[n]
+        super().__init__(name=f"bvec{n}")
+
+
+@register_model(BVecType)
+class _BoolStruct(models.StructModel):
+    def __init__(self, dmm, fe_type):
+        super().__init__(dmm, fe_type, [(f"c{i}", types.boolean) for i in range(fe_type.size)])
+
+
 class _F32Struct(models.StructModel):
     def __init__(self, dmm, fe_type):
         members = [(f"c{i}", types.float32) for i in range(fe_type.size)]
@@ -48,9 +62,11 @@ register_model(MatType)(_F32Struct)
 
 VEC_T = {n: VecType(n) for n in (2, 3, 4)}
 MAT_T = {n: MatType(n) for n in (2, 3, 4)}
+BVEC_T = {n: BVecType(n) for n in (2, 3, 4)}
 for _n in (2, 3, 4):
     _VECS[_n]._nbtype = VEC_T[_n]
     _MATS[_n]._nbtype = MAT_T[_n]
+    _BVECS[_n]._nbtype = BVEC_T[_n]
 
 
 @typeof_impl.register(_Value)
@@ -67,7 +83,7 @@ def _is_num(t):
 
 
 def _tname(t):
-    if isinstance(t, (VecType, MatType)):
+    if isinstance(t, (VecType, MatType, BVecType)):
         return t.name
     if isinstance(t, types.Float):
         return "float" if t == types.float32 else str(t)
@@ -119,6 +135,8 @@ def _pack(context, builder, ty, comps):
 def _comps(context, builder, ty, val):
     if _is_val(ty):
         return [builder.extract_value(val, i) for i in range(ty.size)]
+    if isinstance(ty, BVecType):                      # true -> 1.0, false -> 0.0
+        return [builder.uitofp(builder.extract_value(val, i), _FLT) for i in range(ty.size)]
     return [context.cast(builder, val, ty, types.float32)]
 
 
@@ -135,7 +153,7 @@ def _lower_constant(context, builder, ty, value):
 
 
 def _nbdesc(t):
-    if isinstance(t, VecType):
+    if isinstance(t, (VecType, BVecType)):
         return ("v", t.n)
     if isinstance(t, MatType):
         return ("m", t.size)
@@ -230,11 +248,11 @@ class _GetItem(AbstractTemplate):
         if len(args) != 2:
             return None
         a, i = args
-        if not _is_val(a):
+        if not (_is_val(a) or isinstance(a, BVecType)):
             return None
         if not isinstance(i, types.Integer):
             raise TypingError(f"{a.name}[{i}]: index must be an integer")
-        rt = types.float32 if isinstance(a, VecType) else VEC_T[a.n]
+        rt = types.boolean if isinstance(a, BVecType) else types.float32 if isinstance(a, VecType) else VEC_T[a.n]
         return signature(rt, a, i)
 
 
@@ -421,3 +439,104 @@ def _scalar_arg_check(name, *tys):
     for t in tys:
         if not _is_num(t):
             raise TypingError(f"{name}({', '.join(map(_tname, tys))}): expects float scalars")
+
+
+# --- bvec2-4: constructors, swizzles, indexing (no arithmetic) ---
+
+def _truth(context, builder, ty, value):
+    """The i1 truth values of a constructor argument: bools as they are, numbers != 0 (NaN is true)."""
+    if isinstance(ty, BVecType):
+        return [builder.extract_value(value, i) for i in range(ty.n)]
+    if isinstance(ty, VecType):
+        return [builder.fcmp_unordered("!=", builder.extract_value(value, i), ir.Constant(_FLT, 0.0))
+                for i in range(ty.n)]
+    if isinstance(ty, types.Boolean):
+        return [value]
+    if isinstance(ty, types.Float):
+        return [builder.fcmp_unordered("!=", value, ir.Constant(value.type, 0.0))]
+    return [builder.icmp_unsigned("!=", value, ir.Constant(value.type, 0))]
+
+
+def _make_bvec_ctor(n):
+    pycls, rt = _BVECS[n], BVEC_T[n]
+
+    class BVecCtorTemplate(AbstractTemplate):
+        key = pycls
+
+        def generic(self, args, kws):
+            if kws:
+                return None
+            descs = [("v", a.n) if isinstance(a, (VecType, BVecType)) else ("s", 1) if _is_num(a) else None
+                     for a in args]
+            if any(d is None for d in descs):
+                raise TypingError(f"{pycls.glsl_name}({', '.join(map(_tname, args))}): unsupported argument type")
+            try:
+                _ctor_plan(pycls.glsl_name, n, False, descs)
+            except TypeError as e:
+                raise TypingError(str(e))
+            return signature(rt, *args)
+
+    infer_global(pycls, types.Function(BVecCtorTemplate))
+
+    @lower_builtin(pycls, types.VarArg(types.Any))
+    def _lower(context, builder, sig, args):
+        truths = []
+        for t, a in zip(sig.args, args):
+            truths.extend(_truth(context, builder, t, a))
+        if len(truths) == 1:
+            truths = truths * n
+        return _pack(context, builder, rt, truths[:n])
+
+
+for _n in (2, 3, 4):
+    _make_bvec_ctor(_n)
+
+
+@infer_getattr
+class _BVecAttrs(AttributeTemplate):
+    key = BVecType
+
+    def generic_resolve(self, typ, attr):
+        idx = _swizzle(attr, typ.n)
+        if idx is None:
+            return None
+        return types.boolean if len(idx) == 1 else BVEC_T[len(idx)]
+
+
+@lower_getattr_generic(BVecType)
+def _lower_bvec_swizzle(context, builder, typ, val, attr):
+    idx = _swizzle(attr, typ.n)
+    if len(idx) == 1:
+        return builder.extract_value(val, idx[0])
+    return _pack(context, builder, BVEC_T[len(idx)], [builder.extract_value(val, i) for i in idx])
+
+
+@lower_builtin(operator.getitem, BVecType, types.Integer)
+def _lower_bvec_getitem(context, builder, sig, args):
+    bt, it = sig.args
+    elems = [builder.extract_value(args[0], k) for k in range(bt.n)]
+    if isinstance(args[1], ir.Constant):
+        return elems[args[1].constant]
+    return _dyn_index(context, builder, elems, ir.IntType(1), args[1], it)
+
+
+@unbox(BVecType)
+def _unbox_bvec(typ, obj, c):
+    tuple_type = types.UniTuple(types.boolean, typ.size)
+    components = c.pyapi.object_getattr_string(obj, "_c")
+    native = c.unbox(tuple_type, components)
+    c.pyapi.decref(components)
+    value = _pack(c.context, c.builder, typ, [c.builder.extract_value(native.value, i) for i in range(typ.size)])
+    return NativeValue(value, is_error=native.is_error)
+
+
+@box(BVecType)
+def _box_bvec(typ, val, c):
+    tuple_type = types.UniTuple(types.boolean, typ.size)
+    native = c.context.make_tuple(c.builder, tuple_type, [c.builder.extract_value(val, i) for i in range(typ.size)])
+    components = c.box(tuple_type, native)
+    cls = c.pyapi.unserialize(c.pyapi.serialize_object(typ.pycls))
+    result = c.pyapi.call(cls, components)
+    c.pyapi.decref(components)
+    c.pyapi.decref(cls)
+    return result

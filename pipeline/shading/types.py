@@ -142,7 +142,7 @@ def _descname(d):
 
 
 def _pydesc(a):
-    if isinstance(a, _Vec):
+    if isinstance(a, (_Vec, _BVec)):
         return ("v", a.size)
     if isinstance(a, _Mat):
         return ("m", a.size)
@@ -167,7 +167,10 @@ def _flatten(args):
     """The float32 components of constructor arguments, in order (GLSL 5.4.2)."""
     comps = []
     for a in args:
-        comps.extend(a._c if isinstance(a, _Value) else (_f32(a),))
+        if isinstance(a, _BVec):
+            comps.extend(_f32(c) for c in a._c)                # true -> 1.0, false -> 0.0
+        else:
+            comps.extend(a._c if isinstance(a, _Value) else (_f32(a),))
     return comps
 
 
@@ -367,7 +370,61 @@ class mat4(_Mat, components=16, dim=4):
     __slots__ = ()
 
 
+class _BVec(_Value):
+    """bvec2-4: vectors of bools (GLSL 4.1.5), made by the constructors and the vector relational built-ins
+    (lessThan, equal, ...), read by any(), all(), swizzles and indexing; no arithmetic."""
+    __slots__ = ()
+
+    def __init__(self, *args):
+        n = self.size
+        plan = _ctor_plan(self.glsl_name, n, False, [_pydesc(a) for a in args])
+        if plan == "broadcast":
+            self._c = (bool(args[0]),) * n
+            return
+        components = []
+        for a in args:
+            components.extend(bool(c) for c in a._c) if isinstance(a, _Value) else components.append(bool(a))
+        self._c = tuple(components[:n])
+
+    def __getattr__(self, name):
+        idx = _swizzle(name, self.size)
+        if idx is None:
+            raise AttributeError(f"{self.glsl_name} has no component or swizzle {name!r}")
+        return self._c[idx[0]] if len(idx) == 1 else _BVECS[len(idx)]._make(self._c[i] for i in idx)
+
+    def __getitem__(self, i):
+        return self._c[operator.index(i)]
+
+    def __len__(self):
+        return self.size
+
+    def __iter__(self):
+        return iter(self._c)
+
+    def __bool__(self):
+        raise TypeError(f"a {self.glsl_name} is not a condition: use any() or all()")
+
+    def __repr__(self):
+        return f"{self.glsl_name}({', '.join(str(c).lower() for c in self._c)})"
+
+    def __reduce__(self):
+        return (type(self), self._c)
+
+
+class bvec2(_BVec, components=2):
+    __slots__ = ()
+
+
+class bvec3(_BVec, components=3):
+    __slots__ = ()
+
+
+class bvec4(_BVec, components=4):
+    __slots__ = ()
+
+
 _VECS = {2: vec2, 3: vec3, 4: vec4}
+_BVECS = {2: bvec2, 3: bvec3, 4: bvec4}
 _MATS = {2: mat2, 3: mat3, 4: mat4}
 
 # ---------------------------------------------------------------------------
@@ -376,6 +433,7 @@ _MATS = {2: mat2, 3: mat3, 4: mat4}
 # GLSL type name -> Python annotation (bool is a shader type too, but has no dialect class)
 TYPES = {"float": float32, "int": np.int32, "vec2": vec2, "vec3": vec3, "vec4": vec4,
          "mat2": mat2, "mat3": mat3, "mat4": mat4}
+BOOL_VECTORS = {"bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4}    # values of shader code only, for now
 _SCALAR_NAMES = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int"}
 
 
@@ -386,7 +444,7 @@ def type_name_of(annotation):
     if isinstance(annotation, type):
         if annotation in _SCALAR_NAMES:
             return _SCALAR_NAMES[annotation]
-        for name, cls in TYPES.items():
+        for name, cls in {**TYPES, **BOOL_VECTORS}.items():
             if annotation is cls:
                 return name
     return None

@@ -1,0 +1,102 @@
+"""The vector relational built-ins (GLSL 3.30 section 8.6): lessThan, lessThanEqual, greaterThan,
+greaterThanEqual, equal, notEqual compare two vectors component by component into a bvec; any, all and
+not_ (GLSL's `not`, a Python keyword) read or invert one. The compares are llvmpipe's: ordered (false when
+either is NaN), except notEqual, which is unordered (true for NaN). Each is a plain-Python function
+compiled unchanged by Numba, per vector size."""
+import builtins
+import operator
+
+from numba.core.errors import TypingError
+from numba.extending import overload
+
+from .componentwise import _dual
+from .numba_types import BVecType, VecType, _tname
+from .types import _BVECS, _BVec, _Vec, _pyname, bvec2, bvec3, bvec4
+
+_COMPARES = {"lessThan": operator.lt, "lessThanEqual": operator.le, "greaterThan": operator.gt,
+             "greaterThanEqual": operator.ge, "equal": operator.eq, "notEqual": operator.ne}
+_SYMBOLS = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">", "greaterThanEqual": ">=", "equal": "==",
+            "notEqual": "!="}
+
+
+def _sized(name, symbol):
+    """The per-size implementations of one compare, written out so that Numba compiles plain code."""
+    implementations = {}
+    for n, cls in ((2, "bvec2"), (3, "bvec3"), (4, "bvec4")):
+        parts = ", ".join(f"a.{c} {symbol} b.{c}" for c in "xyzw"[:n])
+        namespace = {"bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4}
+        exec(f"def {name}{n}(a, b):\n    return {cls}({parts})\n", namespace)
+        implementations[n] = _dual(namespace[f"{name}{n}"])
+    return implementations
+
+
+def _make_compare(name):
+    implementations = _sized(name, _SYMBOLS[name])
+    allows_bools = name in ("equal", "notEqual")
+
+    def compare(a, b):
+        kinds = (_Vec, _BVec) if allows_bools else (_Vec,)
+        if not (isinstance(a, kinds) and isinstance(b, kinds) and type(a) is type(b)):
+            raise TypeError(f"{name}({_pyname(a)}, {_pyname(b)}): expects two vectors of one type")
+        return implementations[a.size](a, b)
+
+    @overload(compare)
+    def _overload(a, b):
+        kinds = (VecType, BVecType) if allows_bools else (VecType,)
+        if not (isinstance(a, kinds) and isinstance(b, kinds) and a == b):
+            raise TypingError(f"{name}({_tname(a)}, {_tname(b)}): expects two vectors of one type")
+        return implementations[a.n]
+
+    compare.__name__ = compare.__qualname__ = name
+    compare.__doc__ = f"GLSL {name}(): the bvec of a {_SYMBOLS[name]} b, component by component."
+    return compare
+
+
+lessThan, lessThanEqual, greaterThan, greaterThanEqual, equal, notEqual = (_make_compare(n) for n in _COMPARES)
+
+
+def _any2(v): return v.x or v.y
+def _any3(v): return v.x or v.y or v.z
+def _any4(v): return v.x or v.y or v.z or v.w
+def _all2(v): return v.x and v.y
+def _all3(v): return v.x and v.y and v.z
+def _all4(v): return v.x and v.y and v.z and v.w
+def _not2(v): return bvec2(not v.x, not v.y)
+def _not3(v): return bvec3(not v.x, not v.y, not v.z)
+def _not4(v): return bvec4(not v.x, not v.y, not v.z, not v.w)
+
+
+_ANY = {2: _dual(_any2), 3: _dual(_any3), 4: _dual(_any4)}
+_ALL = {2: _dual(_all2), 3: _dual(_all3), 4: _dual(_all4)}
+_NOT = {2: _dual(_not2), 3: _dual(_not3), 4: _dual(_not4)}
+
+
+def any(v):
+    """GLSL any(bvec): true if a component is. (Any other argument: Python's any, for CPU code in a file that
+    star-imports the dialect.)"""
+    return _ANY[v.size](v) if isinstance(v, _BVec) else builtins.any(v)
+
+
+def all(v):
+    """GLSL all(bvec): true if every component is. (Any other argument: Python's all.)"""
+    return _ALL[v.size](v) if isinstance(v, _BVec) else builtins.all(v)
+
+
+def not_(v):
+    """GLSL not(bvec) (`not` is a Python keyword): each component inverted."""
+    if not isinstance(v, _BVec):
+        raise TypeError(f"not_({_pyname(v)}): expects a bvec (for a bool, write `not x`)")
+    return _NOT[v.size](v)
+
+
+def _bvec_overload(name, table):
+    def _overload(v):
+        if not isinstance(v, BVecType):
+            raise TypingError(f"{name}({_tname(v)}): expects a bvec")
+        return table[v.n]
+    return _overload
+
+
+overload(any)(_bvec_overload("any", _ANY))
+overload(all)(_bvec_overload("all", _ALL))
+overload(not_)(_bvec_overload("not_", _NOT))
