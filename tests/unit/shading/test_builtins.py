@@ -33,7 +33,8 @@ def test_hand_values():
     assert smoothstep(0.0, 1.0, 0.5) == 0.5
     assert fract(f32(-1.25)) == 0.75 and mod(f32(5.5), f32(2)) == 1.5
     assert round(f32(2.5)) == 2 and round(3.5) == 4         # Mesa: roundEven
-    assert abs(-3) == 3 and type(abs(-3)) is np.float32 and min(1, 2) == 1 and max(1, 2.5) == 2.5
+    assert abs(f32(-3)) == 3 and type(abs(f32(-3))) is np.float32 and max(1, 2.5) == 2.5
+    assert abs(-3) == 3 and min(1, 2) == 1 and isinstance(abs(-3), np.integer)    # GLSL's int overloads
     assert sign(vec3(-2, 0, 3)) == vec3(-1, 0, 1)
     assert reflect(vec2(1, -1), vec2(0, 1)) == vec2(1, 1)
     assert faceforward(vec2(0, 1), vec2(0, -1), vec2(0, 1)) == vec2(0, 1)
