@@ -39,7 +39,8 @@ def test_hand_values():
     assert reflect(vec2(1, -1), vec2(0, 1)) == vec2(1, 1)
     assert faceforward(vec2(0, 1), vec2(0, -1), vec2(0, 1)) == vec2(0, 1)
     assert exp2(f32(10)) == 1024 and exp2(3) == 8 and pow(2.0, 0.0) == 1
-    assert atan(1.0, 1.0) == f32(math.pi / 4) and sqrt(4) == 2 and inversesqrt(4.0) == 0.5
+    # nir_atan2: |y| == |x| gives atan(1.0), llvmpipe's polynomial value (0.78539485), not float32(pi / 4)
+    assert atan(1.0, 1.0) == atan(f32(1.0)) == f32(0.78539485) and sqrt(4) == 2 and inversesqrt(4.0) == 0.5
     assert radians(180.0) == f32(math.pi)
 
 
