@@ -184,8 +184,12 @@ def describe(function, kind):
             if isinstance(annotation, Qualified):
                 annotation, interpolation = annotation.type, annotation.interpolation
             type_name = _type_name(annotation, f"{where}, output {name}")
-            if shading_types.is_integer(type_name) or type_name.startswith("mat") or "[" in type_name:
+            if type_name == "int" and interpolation != "flat":
+                raise ShaderCompileError(f"{where}: varying {name!r} is an int: declare it flat(int) "
+                                         "(GLSL 3.30 section 4.3.4: integer varyings are not interpolated)")
+            if type_name == "bool" or type_name.startswith(("mat", "bvec")) or "[" in type_name \
+                    or shading_types.is_struct(annotation):
                 raise ShaderCompileError(f"{where}: varying {name!r} of type {type_name} is not supported "
-                                         "(float and vecN varyings only)")
+                                         "(float, vecN and flat int varyings only)")
             interface.outputs.append(Variable(name, type_name, interpolation))
     return interface

@@ -32,6 +32,7 @@ import numpy as np
 from numba import prange
 from pipeline.shading.types import vec2, vec3, vec4
 from pipeline.shading.storage import *
+from pipeline.shading.integer import floatBitsToInt
 from pipeline.kernels.jit import kernel, parallel_kernel
 from pipeline.raster.rasterizer import (snap, signed_area, edge_setup, pixel_bounds, covered_span,
                                         covered_span_narrow, owns_rows, BAND_BITS, NARROW)

@@ -219,8 +219,9 @@ def generate(program, interface, variant=DRAW):
             name = "front_facing"
         else:
             components = [component_name("value", offsets[v.name] + c) for c in range(v.size)]
-            inputs.append(f"                        {name} = " + (components[0] if v.type == "float" else
-                                                                 f"{v.type}({', '.join(components)})"))
+            value = components[0] if v.type == "float" else f"floatBitsToInt({components[0]})" if v.type == "int" \
+                else f"{v.type}({', '.join(components)})"           # a flat int comes as its bits, copied
+            inputs.append(f"                        {name} = {value}")
         arguments.append(name)
     arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
     code = _plane_code(program)

@@ -84,7 +84,8 @@ def generate(program, interface):
             arguments.append(v.name)  # gl_VertexID, gl_InstanceID: the loop's own variables
     arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
     results = ["p"] + [user_name("varying", i) for i in range(len(program.varyings))]
-    stores = [f"        store_{v.type}(out_varyings, s * width + {offset}, {user_name('varying', i)})"
+    stores = [f"        store_{'int_bits' if v.type == 'int' else v.type}(out_varyings, s * width + {offset}, "
+              f"{user_name('varying', i)})"
               for i, (v, offset) in enumerate(zip(program.varyings, program.varying_offsets.values()))]
     return LOOP.format(parameters=interface.parameter_list, uniform_loads=uniform_loads(program, shader, "    "),
                        varying_width=program.varying_width, attribute_loads="\n".join(loads) or "        pass",

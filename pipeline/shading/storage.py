@@ -6,11 +6,11 @@ import numpy as np
 # imported for their Numba registrations: a kernel importing only this module still has every built-in
 from . import geometric, matrices, scalar  # noqa: F401
 from .componentwise import _dual
-from .integer import floatBitsToInt
+from .integer import floatBitsToInt, intBitsToFloat
 from .types import float32, mat2, mat3, mat4, vec2, vec3, vec4
 
 __all__ = ["load_float", "load_int", "load_int_bits", "load_vec2", "load_vec3", "load_vec4", "load_mat2", "load_mat3", "load_mat4",
-           "store_float", "store_int", "store_vec2", "store_vec3", "store_vec4", "store_mat2", "store_mat3",
+           "store_float", "store_int", "store_int_bits", "store_vec2", "store_vec3", "store_vec4", "store_mat2", "store_mat3",
            "store_mat4"]
 
 
@@ -40,6 +40,10 @@ def store_float(a, i, x):
 
 def store_int(a, i, x):
     a[i] = x
+
+
+def store_int_bits(a, i, x):     # a flat int varying, carried in the float32 varyings as its bits
+    a[i] = intBitsToFloat(x)
 
 
 def store_vec2(a, i, v):
@@ -79,6 +83,6 @@ def store_mat4(a, i, m):
 
 
 for _f in (load_float, load_int, load_int_bits, load_vec2, load_vec3, load_vec4, load_mat2, load_mat3,
-           load_mat4, store_float, store_int, store_vec2, store_vec3, store_vec4,
+           load_mat4, store_float, store_int, store_int_bits, store_vec2, store_vec3, store_vec4,
            store_mat2, store_mat3, store_mat4):
     _dual(_f)
