@@ -12,16 +12,21 @@ docstring); kernel plumbing such as load_* / store_* is in pipeline.shading.stor
 The built-ins shadow Python's abs, min, max, round, pow, any and all in a module that star-imports this one
 (any and all still take Python iterables).
 """
-from .shading.integer import floatBitsToInt, intBitsToFloat, isinf, isnan
+from .shading.integer import floatBitsToInt, intBitsToFloat
+from .shading.integer import isinf as _scalar_isinf, isnan as _scalar_isnan
 from .shading.geometric import cross, distance, dot, faceforward, length, normalize, reflect, refract
 from .shading.matrices import determinant, inverse, matrixCompMult, outerProduct, transpose
 from .shading.qualifiers import discard, flat, noperspective, smooth
-from .shading.relational import (all, any, equal, greaterThan, greaterThanEqual, lessThan, lessThanEqual, not_,
-                                 notEqual)
+from .shading.relational import (_componentwise_bool, _with_bvec_mix, all, any, equal, greaterThan,
+                                 greaterThanEqual, lessThan, lessThanEqual, not_, notEqual)
 from .shading.scalar import (abs, acos, asin, atan, ceil, clamp, cos, degrees, exp, exp2, floor, fma, fract,
                              inversesqrt, log, log2, max, min, mix, mod, pow, radians, round, roundEven, sign,
                              sin, smoothstep, sqrt, step, tan, trunc)
 from .shading.types import array, bvec2, bvec3, bvec4, float32, mat2, mat3, mat4, struct, vec2, vec3, vec4
+
+isnan = _componentwise_bool("isnan", _scalar_isnan)
+isinf = _componentwise_bool("isinf", _scalar_isinf)
+mix = _with_bvec_mix(mix)
 
 __all__ = [
     # types

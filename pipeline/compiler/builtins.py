@@ -63,6 +63,8 @@ def _bind(parameters, arguments):
             allowed = {"T": FLOAT_TYPES, "M": MATRIX_TYPES, "V": VECTOR_TYPES, "B": BOOL_VECTOR_TYPES}[pattern]
             if argument not in allowed or generic.setdefault(pattern, argument) != argument:
                 return None
+    if "V" in generic and "B" in generic and generic["V"][-1] != generic["B"][-1]:
+        return None                                   # mix(vec3, vec3, bvec2)
     if "V" in generic:
         generic["outer"], generic["BV"] = f"mat{generic['V'][-1]}", f"bvec{generic['V'][-1]}"
     if "B" in generic:
@@ -89,11 +91,11 @@ BUILTINS = {
     **_declare(_T2 + ((("T", "f"), "T"),), "mod"),
     **_declare(_T2 + ((("T", "f"), "T"),), "min", "max", integer_overload=True),
     **_declare(((("T", "T", "T"), "T"), (("T", "f", "f"), "T")), "clamp", integer_overload=True),
-    **_declare(((("T", "T", "T"), "T"), (("T", "T", "f"), "T")), "mix"),
+    **_declare(((("T", "T", "T"), "T"), (("T", "T", "f"), "T"), (("V", "V", "B"), "V")), "mix"),
     **_declare(_T2 + ((("f", "T"), "T"),), "step"),
     **_declare(((("T", "T", "T"), "T"), (("f", "f", "T"), "T")), "smoothstep"),
     **_declare(((("T", "T", "T"), "T"),), "fma"),
-    **_declare(((("f",), "b"),), "isnan", "isinf"),           # vector forms: with bvec (issue 8)
+    **_declare(((("f",), "b"), (("V",), "BV")), "isnan", "isinf"),
     **_declare(((("f",), "i"),), "floatBitsToInt"),           # vector forms: with ivec
     **_declare(((("i",), "f"),), "intBitsToFloat"),
     # geometric (8.4)

@@ -11,7 +11,7 @@ from numba.extending import overload
 
 from .componentwise import _dual
 from .numba_types import BVecType, VecType, _tname
-from .types import _BVECS, _BVec, _Vec, _pyname, bvec2, bvec3, bvec4
+from .types import _BVECS, _BVec, _Vec, _pyname, bvec2, bvec3, bvec4, vec2, vec3, vec4
 
 _COMPARES = {"lessThan": operator.lt, "lessThanEqual": operator.le, "greaterThan": operator.gt,
              "greaterThanEqual": operator.ge, "equal": operator.eq, "notEqual": operator.ne}
@@ -100,3 +100,63 @@ def _bvec_overload(name, table):
 overload(any)(_bvec_overload("any", _ANY))
 overload(all)(_bvec_overload("all", _ALL))
 overload(not_)(_bvec_overload("not_", _NOT))
+
+
+# --- built-ins that give or take a bvec: isnan and isinf of vectors, mix with a bvec (GLSL 3.30 8.3) ---
+
+def _componentwise_bool(name, scalar):
+    implementations = {}
+    for n, cls in ((2, "bvec2"), (3, "bvec3"), (4, "bvec4")):
+        parts = ", ".join(f"scalar(v.{c})" for c in "xyzw"[:n])
+        namespace = {"bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4, "scalar": scalar}
+        exec(f"def {name}{n}(v):\n    return {cls}({parts})\n", namespace)
+        implementations[n] = _dual(namespace[f"{name}{n}"])
+
+    def function(v):
+        return implementations[v.size](v) if isinstance(v, _Vec) else scalar(v)
+
+    @overload(function)
+    def _overload(v):
+        if isinstance(v, VecType):
+            return implementations[v.n]
+        return lambda v: scalar(v)
+
+    function.__name__ = function.__qualname__ = name
+    function.__doc__ = f"GLSL {name}(): a bool, or a bvec of one per component."
+    return function
+
+
+def _selects():
+    implementations = {}
+    for n, cls in ((2, "vec2"), (3, "vec3"), (4, "vec4")):
+        parts = ", ".join(f"y.{c} if a.{c} else x.{c}" for c in "xyzw"[:n])
+        namespace = {"vec2": vec2, "vec3": vec3, "vec4": vec4}
+        exec(f"def select{n}(x, y, a):\n    return {cls}({parts})\n", namespace)
+        implementations[n] = _dual(namespace[f"select{n}"])
+    return implementations
+
+
+_SELECT = _selects()
+
+
+def _with_bvec_mix(mix):
+    """GLSL mix(x, y, bvec): y's components where a is true, x's elsewhere (no arithmetic); any other third
+    argument: the arithmetic mix."""
+    def function(x, y, a):
+        if isinstance(a, _BVec):
+            if not (isinstance(x, _Vec) and type(x) is type(y) and x.size == a.size):
+                raise TypeError(f"mix({_pyname(x)}, {_pyname(y)}, {_pyname(a)}): expects two vectors of a's size")
+            return _SELECT[a.size](x, y, a)
+        return mix(x, y, a)
+
+    @overload(function)
+    def _overload(x, y, a):
+        if isinstance(a, BVecType):
+            if not (isinstance(x, VecType) and x == y and x.n == a.n):
+                raise TypingError(f"mix({_tname(x)}, {_tname(y)}, {_tname(a)}): expects two vectors of a's size")
+            return _SELECT[a.n]
+        return lambda x, y, a: mix(x, y, a)
+
+    function.__name__ = function.__qualname__ = "mix"
+    function.__doc__ = mix.__doc__
+    return function

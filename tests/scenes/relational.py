@@ -1,5 +1,5 @@
 """bvecs and the vector relational built-ins: lessThan, lessThanEqual, greaterThanEqual, equal and notEqual
-(of vecs and of bvecs), any, all, not_, bvec constructors from bools and from vectors (non-zero is true),
+(of vecs and of bvecs), any, all, not_, isnan and isinf of vectors, mix with a bvec, bvec constructors from bools and from vectors (non-zero is true),
 a bvec swizzle and a component write, and vec3(bvec) (true is 1.0). One Python source: OpenGL draws its
 translation."""
 import numpy as np
@@ -26,6 +26,8 @@ def fragment(v: vec3, w: vec3) -> vec4:
         c += 0.0625
     if all(lessThanEqual(v, vec3(0.75))):
         c.z += 0.03125
+    odd = sqrt(v - 0.3)                                   # NaN below 0.3
+    c = mix(c, vec3(0.9, 0.1, 0.4), isnan(odd)) + vec3(isinf(1.0 / (w - 0.5))) * 0.01
     return vec4(c, 1.0 if any(bvec2(below.yz)) else 0.5)
 
 
