@@ -216,26 +216,31 @@ for _cls in (vec2, vec3, vec4):
 for _cls in (mat2, mat3, mat4):
     _make_ctor_template(_cls, True)
 
-# --- swizzles: one generic attribute resolver ---
+# --- swizzles: one generic attribute resolver per vector family ---
 
 
-@infer_getattr
-class _VecAttrs(AttributeTemplate):
-    key = VecType
+def _register_swizzles(vector_type, component_type, family):
+    """v.x / v.zyx on a vector type: a component, or a vector of the same family (vec or bvec)."""
+    class _Swizzles(AttributeTemplate):
+        key = vector_type
 
-    def generic_resolve(self, typ, attr):
+        def generic_resolve(self, typ, attr):
+            idx = _swizzle(attr, typ.n)
+            if idx is None:
+                return None
+            return component_type if len(idx) == 1 else family[len(idx)]
+
+    infer_getattr(_Swizzles)
+
+    @lower_getattr_generic(vector_type)
+    def _lower_swizzle(context, builder, typ, val, attr):
         idx = _swizzle(attr, typ.n)
-        if idx is None:
-            return None
-        return types.float32 if len(idx) == 1 else VEC_T[len(idx)]
+        if len(idx) == 1:
+            return builder.extract_value(val, idx[0])
+        return _pack(context, builder, family[len(idx)], [builder.extract_value(val, i) for i in idx])
 
 
-@lower_getattr_generic(VecType)
-def _lower_swizzle(context, builder, typ, val, attr):
-    idx = _swizzle(attr, typ.n)
-    if len(idx) == 1:
-        return builder.extract_value(val, idx[0])
-    return _pack(context, builder, VEC_T[len(idx)], [builder.extract_value(val, i) for i in idx])
+_register_swizzles(VecType, types.float32, VEC_T)
 
 # --- indexing ---
 
@@ -492,23 +497,7 @@ for _n in (2, 3, 4):
     _make_bvec_ctor(_n)
 
 
-@infer_getattr
-class _BVecAttrs(AttributeTemplate):
-    key = BVecType
-
-    def generic_resolve(self, typ, attr):
-        idx = _swizzle(attr, typ.n)
-        if idx is None:
-            return None
-        return types.boolean if len(idx) == 1 else BVEC_T[len(idx)]
-
-
-@lower_getattr_generic(BVecType)
-def _lower_bvec_swizzle(context, builder, typ, val, attr):
-    idx = _swizzle(attr, typ.n)
-    if len(idx) == 1:
-        return builder.extract_value(val, idx[0])
-    return _pack(context, builder, BVEC_T[len(idx)], [builder.extract_value(val, i) for i in idx])
+_register_swizzles(BVecType, types.boolean, BVEC_T)
 
 
 @lower_builtin(operator.getitem, BVecType, types.Integer)

@@ -19,19 +19,21 @@ _SYMBOLS = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">", "greater
             "notEqual": "!="}
 
 
-def _sized(name, symbol):
-    """The per-size implementations of one compare, written out so that Numba compiles plain code."""
+def _per_size(name, parameters, result, component, **names):
+    """{2: f2, 3: f3, 4: f4}: `def fN(parameters): return resultN(component(x), component(y), ...)`, written out
+    per vector size (so that Numba compiles plain code), each its own Numba implementation."""
     implementations = {}
-    for n, cls in ((2, "bvec2"), (3, "bvec3"), (4, "bvec4")):
-        parts = ", ".join(f"a.{c} {symbol} b.{c}" for c in "xyzw"[:n])
-        namespace = {"bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4}
-        exec(f"def {name}{n}(a, b):\n    return {cls}({parts})\n", namespace)
+    for n in (2, 3, 4):
+        parts = ", ".join(component.format(c=c) for c in "xyzw"[:n])
+        namespace = {"bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4, "vec2": vec2, "vec3": vec3, "vec4": vec4,
+                     **names}
+        exec(f"def {name}{n}({parameters}):\n    return {result}{n}({parts})\n", namespace)
         implementations[n] = _dual(namespace[f"{name}{n}"])
     return implementations
 
 
 def _make_compare(name):
-    implementations = _sized(name, _SYMBOLS[name])
+    implementations = _per_size(name, "a, b", "bvec", f"a.{{c}} {_SYMBOLS[name]} b.{{c}}")
     allows_bools = name in ("equal", "notEqual")
 
     def compare(a, b):
@@ -105,12 +107,7 @@ overload(not_)(_bvec_overload("not_", _NOT))
 # --- built-ins that give or take a bvec: isnan and isinf of vectors, mix with a bvec (GLSL 3.30 8.3) ---
 
 def _componentwise_bool(name, scalar):
-    implementations = {}
-    for n, cls in ((2, "bvec2"), (3, "bvec3"), (4, "bvec4")):
-        parts = ", ".join(f"scalar(v.{c})" for c in "xyzw"[:n])
-        namespace = {"bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4, "scalar": scalar}
-        exec(f"def {name}{n}(v):\n    return {cls}({parts})\n", namespace)
-        implementations[n] = _dual(namespace[f"{name}{n}"])
+    implementations = _per_size(name, "v", "bvec", "scalar(v.{c})", scalar=scalar)
 
     def function(v):
         return implementations[v.size](v) if isinstance(v, _Vec) else scalar(v)
@@ -126,17 +123,7 @@ def _componentwise_bool(name, scalar):
     return function
 
 
-def _selects():
-    implementations = {}
-    for n, cls in ((2, "vec2"), (3, "vec3"), (4, "vec4")):
-        parts = ", ".join(f"y.{c} if a.{c} else x.{c}" for c in "xyzw"[:n])
-        namespace = {"vec2": vec2, "vec3": vec3, "vec4": vec4}
-        exec(f"def select{n}(x, y, a):\n    return {cls}({parts})\n", namespace)
-        implementations[n] = _dual(namespace[f"select{n}"])
-    return implementations
-
-
-_SELECT = _selects()
+_SELECT = _per_size("select", "x, y, a", "vec", "y.{c} if a.{c} else x.{c}")
 
 
 def _with_bvec_mix(mix):

@@ -192,7 +192,7 @@ class _Vec(_Value):
         c = self._c
         if len(idx) == 1:
             return c[idx[0]]
-        return _VECS[len(idx)]._make(c[i] for i in idx)
+        return self._family[len(idx)]._make(c[i] for i in idx)        # vecN or bvecN
 
     def __getitem__(self, i):
         return self._c[operator.index(i)]
@@ -386,20 +386,8 @@ class _BVec(_Value):
             components.extend(bool(c) for c in a._c) if isinstance(a, _Value) else components.append(bool(a))
         self._c = tuple(components[:n])
 
-    def __getattr__(self, name):
-        idx = _swizzle(name, self.size)
-        if idx is None:
-            raise AttributeError(f"{self.glsl_name} has no component or swizzle {name!r}")
-        return self._c[idx[0]] if len(idx) == 1 else _BVECS[len(idx)]._make(self._c[i] for i in idx)
-
-    def __getitem__(self, i):
-        return self._c[operator.index(i)]
-
-    def __len__(self):
-        return self.size
-
-    def __iter__(self):
-        return iter(self._c)
+    __getattr__, __getitem__, __len__, __iter__ = (_Vec.__getattr__, _Vec.__getitem__, _Vec.__len__,
+                                                   _Vec.__iter__)     # swizzles and components, as vecs have
 
     def __bool__(self):
         raise TypeError(f"a {self.glsl_name} is not a condition: use any() or all()")
@@ -425,6 +413,7 @@ class bvec4(_BVec, components=4):
 
 _VECS = {2: vec2, 3: vec3, 4: vec4}
 _BVECS = {2: bvec2, 3: bvec3, 4: bvec4}
+_Vec._family, _BVec._family = _VECS, _BVECS
 _MATS = {2: mat2, 3: mat3, 4: mat4}
 
 # ---------------------------------------------------------------------------
