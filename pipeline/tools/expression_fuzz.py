@@ -1,7 +1,8 @@
 """`python -m pipeline fuzz-expressions --expressions N --seed S`: random expressions, bit for bit.
 
-Each expression is a random tree over the dialect's float, vec3 and int values (varyings, uniforms,
-gl_FragCoord), operators (int ones included: // % & | ^ << >>), conversions and built-ins. A program
+Each expression is a random tree over the dialect's float, vec3, int and bvec3 values (varyings, uniforms,
+gl_FragCoord), operators (int ones included: // % & | ^ << >>), conversions, built-ins (the int, relational
+and matrix ones too), selects and local arrays. A program
 evaluates up to --per-program of them, one per block of 8x8 pixels, and writes the 32 bits of each value
 as the four bytes of its pixel (floatBitsToInt; every NaN as one pattern), so a difference in the last bit
 shows. The program is drawn by the emulator, by the emulator in debug mode, and by llvmpipe through its
@@ -24,6 +25,26 @@ BLOCK = 8                     # pixels per side of an expression's block
 FLOAT_LEAVES = ("v_a.x", "v_a.y", "v_a.z", "v_b", "u_s", "gl_FragCoord.x")
 VEC3_LEAVES = ("v_a", "u_v", "v_a.zxy")
 INT_LEAVES = ("column", "row", "u_i")
+BVEC3_LEAVES = ("lessThan(v_a, u_v)", "greaterThanEqual(v_a.zxy, v_a)")
+LEAVES = {"float": FLOAT_LEAVES, "vec3": VEC3_LEAVES, "int": INT_LEAVES, "bvec3": BVEC3_LEAVES}
+# the dialect's other values, each spelled with a {k} per operand: (type, template, operand types)
+TEMPLATES = (
+    ("float", "atan({0}, {1})", ("float", "float")),
+    ("vec3", "atan({0}, {1})", ("vec3", "vec3")),
+    ("float", "determinant(mat3({0}, {1}, {2}))", ("vec3", "vec3", "vec3")),
+    ("vec3", "(inverse(mat3({0}, {1}, {2})) * {3})", ("vec3", "vec3", "vec3", "vec3")),
+    ("vec3", "mix({0}, {1}, {2})", ("vec3", "vec3", "bvec3")),
+    ("float", "({1} if any({0}) else {2})", ("bvec3", "float", "float")),
+    ("vec3", "({1} if all({0}) else {2})", ("bvec3", "vec3", "vec3")),
+    ("float", "array(float, 2)({0}, {1})[{2} & 1]", ("float", "float", "int")),
+    ("vec3", "array(vec3, 3)({0}, {1}, {2})[abs({3} % 3)]", ("vec3", "vec3", "vec3", "int")),
+    ("int", "abs({0})", ("int",)), ("int", "sign({0})", ("int",)), ("int", "min({0}, {1})", ("int", "int")),
+    ("int", "max({0}, {1})", ("int", "int")), ("int", "clamp({0}, {1}, {2})", ("int", "int", "int")),
+    ("int", "(1 if isnan({0}) else 0)", ("float",)),
+    ("bvec3", "lessThan({0}, {1})", ("vec3", "vec3")), ("bvec3", "notEqual({0}, {1})", ("vec3", "vec3")),
+    ("bvec3", "not_({0})", ("bvec3",)), ("bvec3", "equal(floor({0}), floor({1}))", ("vec3", "vec3")),
+    ("bvec3", "isnan({0})", ("vec3",)),
+)
 FLOAT_CONSTANTS = (0.5, 0.25, 0.75, 1.5, 3.0, 0.125, 7.0)
 INT_CONSTANTS = (3, 7, 255, 1000003, -5, 31, 33)
 UNARY = ("abs", "floor", "ceil", "fract", "trunc", "sign", "sin", "cos", "exp2", "sqrt", "inversesqrt", "log2",
@@ -36,7 +57,8 @@ INT_OPERATORS = ("+", "-", "*", "//", "%", "&", "|", "^", "<<", ">>")
 
 @dataclass(frozen=True)
 class Node:
-    """An expression tree: `kind` is leaf, constant, operator, call, select, component or convert."""
+    """An expression tree: `kind` is leaf, constant, operator, call, select, component or template (`text`
+    with a {k} for each child)."""
     kind: str
     type: str
     text: str
@@ -53,6 +75,8 @@ class Node:
             return f"({c[2]} if {c[0]} < {c[1]} else {c[3]})"
         if self.kind == "component":
             return f"{c[0]}.{self.text}"
+        if self.kind == "template":                 # text with a {k} for each child
+            return self.text.format(*c)
         return f"{self.text}({', '.join(c)})"
 
     def nodes(self):
@@ -65,8 +89,13 @@ class Node:
 
 
 def _leaf(rng, type_):
-    leaves = {"float": FLOAT_LEAVES, "vec3": VEC3_LEAVES, "int": INT_LEAVES}[type_]
-    return Node("leaf", type_, str(rng.choice(leaves)))
+    return Node("leaf", type_, str(rng.choice(LEAVES[type_])))
+
+
+def _template(rng, type_, depth):
+    choices = [t for t in TEMPLATES if t[0] == type_]
+    _, text, operands = choices[int(rng.integers(len(choices)))]
+    return Node("template", type_, text, tuple(random_expression(rng, t, depth - 1) for t in operands))
 
 
 def random_expression(rng, type_, depth):
@@ -74,6 +103,8 @@ def random_expression(rng, type_, depth):
     if depth == 0 or rng.random() < 0.2:
         return _leaf(rng, type_)
     sub = lambda t=type_: random_expression(rng, t, depth - 1)
+    if type_ == "bvec3" or rng.random() < 0.15:
+        return _template(rng, type_, depth)
     if type_ == "int":
         choice = rng.integers(6)
         if choice == 0:
@@ -127,8 +158,7 @@ def shrink(expression, still_differs):
         improved = False
         for path, node in sorted(_subtrees(expression), key=lambda item: -item[1].size()):
             candidates = [c for c in node.children if c.type == node.type]
-            candidates += [Node("leaf", node.type, leaf) for leaf in
-                           {"float": FLOAT_LEAVES, "vec3": VEC3_LEAVES, "int": INT_LEAVES}[node.type]]
+            candidates += [Node("leaf", node.type, leaf) for leaf in LEAVES[node.type]]
             for candidate in sorted(candidates, key=Node.size):
                 if candidate.size() >= node.size():
                     continue
