@@ -168,7 +168,22 @@ class _Function:
             self.names[name] = stage._fresh(name) if renamed else name
         self.hoisted = [name for name, statement in types.variables.items()
                         if types.first_assignment[name] not in types.tree.body and name not in self.direct
-                        and not isinstance(types.first_assignment[name], ast.For)]
+                        and not isinstance(types.first_assignment[name], ast.For)
+                        and not self._local_to_its_block(name)]
+
+    def _local_to_its_block(self, name):
+        """Whether a variable first assigned inside a block can be declared there: its first assignment is a
+        statement of that block itself (so it runs, in every pass of a loop, before what follows it) and
+        every other use of the name comes after it, within the block."""
+        first = self.types.first_assignment[name]
+        for node in ast.walk(self.types.tree):
+            for block in (getattr(node, "body", None), getattr(node, "orelse", None)):
+                if isinstance(block, list) and first in block:
+                    after = block[block.index(first):]
+                    inside = {id(n) for statement in after for n in ast.walk(statement)}
+                    return all(id(n) in inside for n in ast.walk(self.types.tree)
+                               if isinstance(n, ast.Name) and n.id == name)
+        return False
 
     def _outputs_written_directly(self):
         """The vertex shader's locals named after the output every return gives them to (`gl_Position = ...`,
