@@ -5,9 +5,8 @@ from numba.core.errors import TypingError
 from numba.extending import overload
 
 from .geometric import dot
-from .llvmpipe_math import _fdiv
 from .numba_types import MatType, VecType, _tname
-from .types import _ONE, _Mat, _Value, _Vec, _pyname, mat2, mat3, mat4, vec4
+from .types import _Mat, _Value, _Vec, _pyname, mat2, mat3, mat4, vec4
 
 def _transpose2(m):
     return mat2(m[0].x, m[1].x, m[0].y, m[1].y)

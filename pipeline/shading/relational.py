@@ -11,7 +11,7 @@ from numba.extending import overload
 
 from .componentwise import _dual
 from .numba_types import BVecType, VecType, _tname
-from .types import _BVECS, _BVec, _Vec, _pyname, bvec2, bvec3, bvec4, vec2, vec3, vec4
+from .types import _BVec, _Vec, _pyname, bvec2, bvec3, bvec4, vec2, vec3, vec4
 
 _COMPARES = {"lessThan": operator.lt, "lessThanEqual": operator.le, "greaterThan": operator.gt,
              "greaterThanEqual": operator.ge, "equal": operator.eq, "notEqual": operator.ne}

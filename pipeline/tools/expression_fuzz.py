@@ -15,7 +15,6 @@ does not mirror yet (README, Agreement). Exit codes: 0 no difference, 1 differen
 """
 from __future__ import annotations
 
-import argparse
 from dataclasses import dataclass, replace
 from pathlib import Path
 
