@@ -1,10 +1,10 @@
 """The GLSL-like shader dialect, the one import a shader module needs: `from pipeline.glsl import *`.
 
-It gives float32, the value types vec2, vec3, vec4, mat2, mat3, mat4 (swizzles, constructors and
-operators as in GLSL), the built-in functions, the interpolation qualifiers flat / smooth /
-noperspective for varyings, and discard(). Every name works in two modes with bit-identical float32
-results: plain Python (debug mode) and Numba nopython mode, where the types are structs of float32
-lowered straight to LLVM IR and each built-in is compiled from the very same dialect function the
+It gives float32, the value types vec2, vec3, vec4, bvec2, bvec3, bvec4, mat2, mat3, mat4 (swizzles,
+constructors and operators as in GLSL), array(T, N) and @struct, the built-in functions, the interpolation
+qualifiers flat / smooth / noperspective for varyings, and discard(). Every name works in two modes with
+bit-identical float32 results: plain Python (debug mode) and Numba nopython mode, where the types are
+structs lowered straight to LLVM IR and each built-in is compiled from the very same dialect function the
 Python mode runs (so operation order cannot diverge). The arithmetic follows Mesa 22.3 llvmpipe as
 measured in notes/glsl-arithmetic.md. The implementation lives in pipeline.shading (see its
 docstring); kernel plumbing such as load_* / store_* is in pipeline.shading.storage, not here.
@@ -13,20 +13,15 @@ The built-ins shadow Python's abs, min, max, round, pow, any and all in a module
 (any and all still take Python iterables).
 """
 from .shading.integer import floatBitsToInt, intBitsToFloat
-from .shading.integer import isinf as _scalar_isinf, isnan as _scalar_isnan
 from .shading.geometric import cross, distance, dot, faceforward, length, normalize, reflect, refract
 from .shading.matrices import determinant, inverse, matrixCompMult, outerProduct, transpose
 from .shading.qualifiers import discard, flat, noperspective, smooth
-from .shading.relational import (_componentwise_bool, _with_bvec_mix, all, any, equal, greaterThan,
-                                 greaterThanEqual, lessThan, lessThanEqual, not_, notEqual)
+from .shading.relational import (all, any, equal, greaterThan, greaterThanEqual, isinf, isnan, lessThan,
+                                 lessThanEqual, mix, not_, notEqual)
 from .shading.scalar import (abs, acos, asin, atan, ceil, clamp, cos, degrees, exp, exp2, floor, fma, fract,
-                             inversesqrt, log, log2, max, min, mix, mod, pow, radians, round, roundEven, sign,
+                             inversesqrt, log, log2, max, min, mod, pow, radians, round, roundEven, sign,
                              sin, smoothstep, sqrt, step, tan, trunc)
 from .shading.types import array, bvec2, bvec3, bvec4, float32, mat2, mat3, mat4, struct, vec2, vec3, vec4
-
-isnan = _componentwise_bool("isnan", _scalar_isnan)
-isinf = _componentwise_bool("isinf", _scalar_isinf)
-mix = _with_bvec_mix(mix)
 
 __all__ = [
     # types

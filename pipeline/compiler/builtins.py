@@ -32,7 +32,7 @@ class Builtin:
     def result(self, arguments):
         """(result type, indices of the int arguments converted to float), or None if no signature fits."""
         if self.integer_overload and arguments and all(a == "int" for a in arguments):
-            return (None if len(arguments) != len(self.signatures[0][0]) else "int"), []
+            return ("int", []) if len(arguments) == len(self.signatures[0][0]) else None
         for parameters, result in self.signatures:
             if len(parameters) == len(arguments):
                 bound = _bind(parameters, arguments)

@@ -406,13 +406,4 @@ class _Function:
         builtin = BY_OBJECT.get(id(target))
         if builtin is not None:
             return builtin.spelling
-        if target in (float, np.float32):
-            return "float"
-        if target in (int, np.int32):
-            return "int"
-        if target is bool:
-            return "bool"
-        if shading_types.is_struct(target):
-            return target.glsl_name
-        return next(name for name, cls in {**shading_types.TYPES, **shading_types.BOOL_VECTORS}.items()
-                    if cls is target)
+        return shading_types.type_name_of(target)                   # a constructor or conversion: vec3, Light

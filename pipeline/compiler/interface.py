@@ -112,18 +112,6 @@ def module_helpers(function):
             and value.__code__.co_filename == filename}
 
 
-def reachable(function, helpers):
-    """The function and the helpers it calls, directly or not."""
-    found, pending = [], [function]
-    while pending:
-        current = pending.pop()
-        if current not in found:
-            found.append(current)
-            pending += [helpers[n.func.id] for n in ast.walk(source_tree(current))
-                        if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id in helpers]
-    return found
-
-
 def _type_name(annotation, where):
     if isinstance(annotation, Qualified):
         raise ShaderCompileError(f"{where}: an interpolation qualifier belongs on the vertex shader's outputs")

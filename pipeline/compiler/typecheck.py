@@ -25,7 +25,6 @@ VECTOR_TYPES = ("vec2", "vec3", "vec4")
 _CONSTRUCTORS = {id(cls): name for name, cls in {**shading_types.TYPES, **shading_types.BOOL_VECTORS}.items()
                  if name not in ("float", "int")}
 BOOL_VECTOR_TYPES = tuple(shading_types.BOOL_VECTORS)
-_CONVERSIONS = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int"}
 _OPERATORS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.FloorDiv: "//", ast.Mod: "%",
               ast.Pow: "**", ast.MatMult: "@", ast.BitAnd: "&", ast.BitOr: "|", ast.BitXor: "^",
               ast.LShift: "<<", ast.RShift: ">>"}
@@ -734,8 +733,8 @@ class _Checker:
             return self.call_builtin(builtin, node, arguments)
         if id(target) in _CONSTRUCTORS:
             return self.construct(_CONSTRUCTORS[id(target)], node, arguments)
-        if isinstance(target, type) and target in _CONVERSIONS:
-            result = _CONVERSIONS[target]
+        if isinstance(target, type) and target in shading_types.SCALAR_NAMES:
+            result = shading_types.SCALAR_NAMES[target]
             if len(arguments) != 1 or arguments[0] not in ("float", "int", "bool"):
                 raise self.error(node.lineno, f"{name}({', '.join(arguments)}): converts one scalar")
             return result
@@ -819,7 +818,7 @@ class _Checker:
 
     def call_builtin(self, builtin, node, arguments):
         found = builtin.result(arguments)
-        if found is None or found[0] is None:
+        if found is None:
             raise self.error(node.lineno, f"{builtin.name}({', '.join(arguments)}): no such built-in; it takes "
                                           f"{builtin.describe_signatures()}")
         result, converted = found

@@ -3,7 +3,7 @@ batch, reading attributes from flat float32/int32 arrays and writing clip positi
 (S, K) as flat float32 arrays, with each vertex's outcode (geometry.clipping.outcode) and window coordinates
 (geometry.viewport.window_of_shaded_vertex), as llvmpipe's draw JIT does. Generated source; its parameters
 are declared in kernels.interface."""
-from ..shading.types import array_parts, size
+from ..shading.types import array_parts, size_with_structs
 from .interface import check_template, user_name
 
 LOOP = check_template('''
@@ -35,20 +35,19 @@ def load_expression(variable, array, index, structs=None):
 
 
 def _load(type_name, array, index, structs, bits):
+    sizes = {struct: cls.glsl_size for struct, (_, cls) in structs.items()}
     parts = array_parts(type_name)
     if parts is not None:
         element, length = parts
-        width = structs[element][1].glsl_size if element in structs else size(element)
+        width = size_with_structs(element, sizes)
         loads = [_load(element, array, f"{index} + {k * width}", structs, bits) for k in range(length)]
         return f"({', '.join(loads)},)"
     if type_name in structs:
         name, cls = structs[type_name]
-        nested = {n.glsl_name: n for n in cls.glsl_nested}
         loads, offset = [], 0
         for _, member_type in cls.glsl_members:
             loads.append(_load(member_type, array, f"{index} + {offset}", structs, bits))
-            element, length = array_parts(member_type) or (member_type, 1)
-            offset += (nested[element].glsl_size if element in nested else size(element)) * length
+            offset += size_with_structs(member_type, sizes)
         return f"{name}({', '.join(loads)})"
     if type_name in ("int", "bool") and bits:
         return f"load_int_bits({array}, {index})" + (" != 0" if type_name == "bool" else "")

@@ -162,10 +162,8 @@ def _nbdesc(t):
     return None
 
 
-def _make_ctor_template(pycls, is_mat):
-    n = pycls.dim if is_mat else pycls.size
-    rt = MAT_T[n] if is_mat else VEC_T[n]
-
+def _type_constructor(pycls, n, is_mat, rt):
+    """The typing of a vector or matrix constructor call: GLSL 5.4.2's rules, as the Python class checks them."""
     class CtorTemplate(AbstractTemplate):
         key = pycls
 
@@ -183,6 +181,12 @@ def _make_ctor_template(pycls, is_mat):
             return signature(rt, *args)
 
     infer_global(pycls, types.Function(CtorTemplate))
+
+
+def _make_ctor_template(pycls, is_mat):
+    n = pycls.dim if is_mat else pycls.size
+    rt = MAT_T[n] if is_mat else VEC_T[n]
+    _type_constructor(pycls, n, is_mat, rt)
 
     @lower_builtin(pycls, types.VarArg(types.Any))
     def _lower_ctor(context, builder, sig, args):
@@ -464,24 +468,7 @@ def _truth(context, builder, ty, value):
 
 def _make_bvec_ctor(n):
     pycls, rt = _BVECS[n], BVEC_T[n]
-
-    class BVecCtorTemplate(AbstractTemplate):
-        key = pycls
-
-        def generic(self, args, kws):
-            if kws:
-                return None
-            descs = [("v", a.n) if isinstance(a, (VecType, BVecType)) else ("s", 1) if _is_num(a) else None
-                     for a in args]
-            if any(d is None for d in descs):
-                raise TypingError(f"{pycls.glsl_name}({', '.join(map(_tname, args))}): unsupported argument type")
-            try:
-                _ctor_plan(pycls.glsl_name, n, False, descs)
-            except TypeError as e:
-                raise TypingError(str(e))
-            return signature(rt, *args)
-
-    infer_global(pycls, types.Function(BVecCtorTemplate))
+    _type_constructor(pycls, n, False, rt)
 
     @lower_builtin(pycls, types.VarArg(types.Any))
     def _lower(context, builder, sig, args):

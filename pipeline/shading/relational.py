@@ -1,6 +1,7 @@
 """The vector relational built-ins (GLSL 3.30 section 8.6): lessThan, lessThanEqual, greaterThan,
 greaterThanEqual, equal, notEqual compare two vectors component by component into a bvec; any, all and
-not_ (GLSL's `not`, a Python keyword) read or invert one. The compares are llvmpipe's: ordered (false when
+not_ (GLSL's `not`, a Python keyword) read or invert one; isnan and isinf of a vector give one, and
+mix(x, y, bvec) selects by one. The compares are llvmpipe's: ordered (false when
 either is NaN), except notEqual, which is unordered (true for NaN). Each is a plain-Python function
 compiled unchanged by Numba, per vector size."""
 import builtins
@@ -9,6 +10,7 @@ import operator
 from numba.core.errors import TypingError
 from numba.extending import overload
 
+from . import integer, scalar
 from .componentwise import _dual
 from .numba_types import BVecType, VecType, _tname
 from .types import _BVec, _Vec, _pyname, bvec2, bvec3, bvec4, vec2, vec3, vec4
@@ -147,3 +149,8 @@ def _with_bvec_mix(mix):
     function.__name__ = function.__qualname__ = "mix"
     function.__doc__ = mix.__doc__
     return function
+
+
+isnan = _componentwise_bool("isnan", integer.isnan)
+isinf = _componentwise_bool("isinf", integer.isinf)
+mix = _with_bvec_mix(scalar.mix)

@@ -423,7 +423,7 @@ _MATS = {2: mat2, 3: mat3, 4: mat4}
 TYPES = {"float": float32, "int": np.int32, "vec2": vec2, "vec3": vec3, "vec4": vec4,
          "mat2": mat2, "mat3": mat3, "mat4": mat4}
 BOOL_VECTORS = {"bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4}    # values of shader code only, for now
-_SCALAR_NAMES = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int"}
+SCALAR_NAMES = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int"}  # annotation -> GLSL
 
 
 def type_name_of(annotation):
@@ -431,8 +431,8 @@ def type_name_of(annotation):
     if isinstance(annotation, ArrayType) or is_struct(annotation):
         return annotation.glsl_name
     if isinstance(annotation, type):
-        if annotation in _SCALAR_NAMES:
-            return _SCALAR_NAMES[annotation]
+        if annotation in SCALAR_NAMES:
+            return SCALAR_NAMES[annotation]
         for name, cls in {**TYPES, **BOOL_VECTORS}.items():
             if annotation is cls:
                 return name
@@ -493,14 +493,15 @@ def struct(cls):
     value_type.glsl_name, value_type.glsl_members = cls.__name__, tuple(members)
     value_type.glsl_nested = tuple(nested)            # the structs among its members' types
     sizes = {n.glsl_name: n.glsl_size for n in nested}
-    value_type.glsl_size = sum(_size_with(member_type, sizes) for _, member_type in members)
+    value_type.glsl_size = sum(size_with_structs(member_type, sizes) for _, member_type in members)
     return value_type
 
 
-def _size_with(type_name, struct_sizes):
+def size_with_structs(type_name, struct_sizes):
+    """Components of a type that may be or hold a struct, given {struct name: its components}."""
     parts = array_parts(type_name)
     if parts is not None:
-        return _size_with(parts[0], struct_sizes) * parts[1]
+        return size_with_structs(parts[0], struct_sizes) * parts[1]
     return struct_sizes[type_name] if type_name in struct_sizes else size(type_name)
 
 
