@@ -1,6 +1,6 @@
 """The GLSL-like shader dialect, the one import a shader module needs: `from pipeline.glsl import *`.
 
-It gives float32, the value types vec2, vec3, vec4, bvec2, bvec3, bvec4, mat2, mat3, mat4 (swizzles,
+It gives float32 and uint, the value types vec2-4, ivec2-4, uvec2-4, bvec2-4 and mat2-4 (swizzles,
 constructors and operators as in GLSL), array(T, N) and @struct, the built-in functions, the interpolation
 qualifiers flat / smooth / noperspective for varyings, and discard(). Every name works in two modes with
 bit-identical float32 results: plain Python (debug mode) and Numba nopython mode, where the types are
@@ -12,28 +12,30 @@ docstring); kernel plumbing such as load_* / store_* is in pipeline.shading.stor
 The built-ins shadow Python's abs, min, max, round, pow, any and all in a module that star-imports this one
 (any and all still take Python iterables).
 """
-from .shading.integer import floatBitsToInt, intBitsToFloat
+from .shading.bits import floatBitsToInt, floatBitsToUint, intBitsToFloat, uintBitsToFloat
 from .shading.geometric import cross, distance, dot, faceforward, length, normalize, reflect, refract
 from .shading.matrices import determinant, inverse, matrixCompMult, outerProduct, transpose
 from .shading.qualifiers import discard, flat, noperspective, smooth
 from .shading.relational import (all, any, equal, greaterThan, greaterThanEqual, isinf, isnan, lessThan,
                                  lessThanEqual, mix, not_, notEqual)
 from .shading.scalar import (abs, acos, asin, atan, ceil, clamp, cos, degrees, exp, exp2, floor, fma, fract,
-                             inversesqrt, log, log2, max, min, mod, pow, radians, round, roundEven, sign,
+                             inversesqrt, log, log2, max, min, mod, modf, pow, radians, round, roundEven, sign,
                              sin, smoothstep, sqrt, step, tan, trunc)
-from .shading.types import array, bvec2, bvec3, bvec4, float32, mat2, mat3, mat4, struct, vec2, vec3, vec4
+from .shading.types import (array, bvec2, bvec3, bvec4, float32, ivec2, ivec3, ivec4, mat2, mat3, mat4, struct, uint,
+                            uvec2, uvec3, uvec4, vec2, vec3, vec4)
 
 __all__ = [
     # types
-    "float32", "vec2", "vec3", "vec4", "bvec2", "bvec3", "bvec4", "mat2", "mat3", "mat4", "array", "struct",
+    "float32", "uint", "vec2", "vec3", "vec4", "ivec2", "ivec3", "ivec4", "uvec2", "uvec3", "uvec4", "bvec2", "bvec3",
+    "bvec4", "mat2", "mat3", "mat4", "array", "struct",
     # angle and trigonometry
     "radians", "degrees", "sin", "cos", "tan", "asin", "acos", "atan",
     # exponential
     "pow", "exp", "log", "exp2", "log2", "sqrt", "inversesqrt",
     # common
     "abs", "sign", "floor", "ceil", "trunc", "round", "roundEven", "fract",
-    "mod", "min", "max", "clamp", "mix", "step", "smoothstep", "fma",
-    "isnan", "isinf", "floatBitsToInt", "intBitsToFloat",
+    "mod", "modf", "min", "max", "clamp", "mix", "step", "smoothstep", "fma",
+    "isnan", "isinf", "floatBitsToInt", "floatBitsToUint", "intBitsToFloat", "uintBitsToFloat",
     # geometric
     "length", "distance", "dot", "cross", "normalize", "faceforward", "reflect", "refract",
     # vector relational

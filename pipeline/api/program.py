@@ -3,7 +3,7 @@ import numpy as np
 
 from ..compiler.interface import Variable
 from ..compiler.kernel_module import compile_program
-from ..shading.types import array_parts, size
+from ..shading.types import array_parts, component_type, size
 from ..compiler.link import link
 from ..kernels import fragment_loop
 from .errors import Error, as_bytes
@@ -50,11 +50,19 @@ class Uniform(_Member):
         return self._storage.tobytes()
 
     @property
+    def _component(self):
+        return component_type((array_parts(self._variable.type) or (self._variable.type,))[0])
+
+    @property
+    def _words(self):
+        """The storage as moderngl reads and writes its values (a uint's int32 words as uint32)."""
+        return self._storage.view(np.uint32) if self._component == "uint" else self._storage
+
+    @property
     def value(self):
         """A number or a tuple, as moderngl gives it; for an array, a list of them, one per element."""
-        element = (array_parts(self._variable.type) or (self._variable.type,))[0]
-        values = [v.item() for v in self._storage]
-        if element == "bool":
+        values = [v.item() for v in self._words]
+        if self._component == "bool":
             values = [bool(v) for v in values]
         width = self.dimension
         elements = [values[0 + k] if width == 1 else tuple(values[k:k + width]) for k in range(0, len(values), width)]
@@ -68,14 +76,18 @@ class Uniform(_Member):
                         f"got {len(values)}")
         if not np.issubdtype(self._storage.dtype, np.floating) and not np.all(values == np.round(values)):
             raise Error(f"uniform {self.name!r} is {self._variable.type}: got non-integer values")
-        self._storage[:] = values
+        words = self._words
+        limits = np.iinfo(words.dtype) if words.dtype != np.float32 else None
+        if limits is not None and self._component != "bool" and not np.all((values >= limits.min) & (values <= limits.max)):
+            raise Error(f"uniform {self.name!r} is {self._variable.type}: values must lie in {limits.min}..{limits.max}")
+        words[:] = values
 
 
 class Attribute(_Member):
     def __init__(self, name, variable, location):
         super().__init__(name, variable)
         self.location = location
-        self.shape = "i" if variable.is_integer else "f"   # moderngl's letter for the attribute's scalars
+        self.shape = "i" if variable.is_integer else "f"   # moderngl's letter for the scalars ('i' for uints too)
 
 
 class Program:

@@ -4,15 +4,21 @@ spelling in GLSL. The type checker (typecheck.py) types calls from these declara
 
 A signature is a tuple of parameter patterns and a result pattern:
   "T"  genType: float, vec2, vec3 or vec4, the same type wherever T appears in one call
-  "f"  float      "i"  int      "b"  bool (a result)      "v3"  vec3
+  "I"  genIType: int, ivec2, ivec3 or ivec4        "U"  genUType: uint, uvec2, uvec3 or uvec4
+  "f"  float      "i"  int      "u"  uint      "b"  bool (a result)      "v3"  vec3
   "M"  mat2, mat3 or mat4, the same type wherever M appears in one call
   "V"  vec2, vec3 or vec4, the same wherever V appears ("outer": the square matrix of V's size)
-  "B"  bvec2, bvec3 or bvec4, the same wherever B appears ("BV": the bvec of V's or B's size)
-An int argument where a float is expected is converted (GLSL 3.30 section 4.1.10, implicit conversions).
+  "IV", "UV"  an ivec or a uvec of 2 to 4 components, the same wherever it appears
+  "B"  bvec2, bvec3 or bvec4, the same wherever B appears
+A result may also be "BV" (the bvec of the call's vector size) and "IT", "UT", "TI", "TU" (int, uint and float
+types of the size of T, I or U: floatBitsToInt(vec3) is an ivec3). An int or uint argument (scalar or vector)
+where a float type is expected is converted (GLSL 3.30 sections 4.1.10 and 6.1), when no signature takes it
+as it is; an int literal where a uint is expected is a uint (GLSL writes 7u).
 """
 from dataclasses import dataclass
 
 from .. import glsl
+from ..shading.types import component_type, vector_size, vector_type
 
 FLOAT_TYPES = ("float", "vec2", "vec3", "vec4")
 MATRIX_TYPES = ("mat2", "mat3", "mat4")
@@ -23,52 +29,63 @@ class Builtin:
     name: str                       # the Python name, in pipeline.glsl
     signatures: tuple               # ((parameter patterns...), result pattern), tried in order
     glsl_name: str = ""             # its GLSL spelling, when it differs
-    integer_overload: bool = False  # GLSL also has an int version (abs, sign, min, max, clamp)
 
     @property
     def spelling(self):
         return self.glsl_name or self.name
 
-    def result(self, arguments):
-        """(result type, indices of the int arguments converted to float), or None if no signature fits."""
-        if self.integer_overload and arguments and all(a == "int" for a in arguments):
-            return ("int", []) if len(arguments) == len(self.signatures[0][0]) else None
-        for parameters, result in self.signatures:
-            if len(parameters) == len(arguments):
-                bound = _bind(parameters, arguments)
-                if bound is not None:
-                    generic, converted = bound
-                    return generic.get(result, _FIXED.get(result)), converted
+    def result(self, arguments, literals=()):
+        """(result type, {index: type} of the arguments converted), or None if no signature fits. `literals`:
+        the indices of the arguments that are non-negative int literals (they may stand for a uint)."""
+        for allow_conversion in (False, True):
+            for parameters, result in self.signatures:
+                if len(parameters) == len(arguments):
+                    bound = _bind(parameters, arguments, literals, allow_conversion)
+                    if bound is not None:
+                        generic, converted = bound
+                        return generic.get(result, _FIXED.get(result)), converted
         return None
 
     def describe_signatures(self):
         return " or ".join(f"{self.spelling}({', '.join(p)})" for p, _ in self.signatures)
 
 
-_FIXED = {"f": "float", "i": "int", "b": "bool", "v3": "vec3"}
-VECTOR_TYPES = ("vec2", "vec3", "vec4")
-BOOL_VECTOR_TYPES = ("bvec2", "bvec3", "bvec4")
+_FIXED = {"f": "float", "i": "int", "u": "uint", "b": "bool", "v3": "vec3"}
+_GENERIC = {"T": FLOAT_TYPES, "I": ("int", "ivec2", "ivec3", "ivec4"), "U": ("uint", "uvec2", "uvec3", "uvec4"),
+            "M": MATRIX_TYPES, "V": ("vec2", "vec3", "vec4"), "IV": ("ivec2", "ivec3", "ivec4"),
+            "UV": ("uvec2", "uvec3", "uvec4"), "B": ("bvec2", "bvec3", "bvec4")}
+VECTOR_TYPES = _GENERIC["V"]
+BOOL_VECTOR_TYPES = _GENERIC["B"]
 
 
-def _bind(parameters, arguments):
-    generic, converted = {}, []
+def _accepts(pattern, argument):
+    return argument == _FIXED[pattern] if pattern in _FIXED else argument in _GENERIC[pattern]
+
+
+def _bind(parameters, arguments, literals, allow_conversion):
+    generic, converted = {}, {}
     for index, (pattern, argument) in enumerate(zip(parameters, arguments)):
-        if argument == "int" and pattern in ("f", "T"):
-            argument = "float"
-            converted.append(index)
-        if pattern in _FIXED:
-            if argument != _FIXED[pattern]:
-                return None
-        else:
-            allowed = {"T": FLOAT_TYPES, "M": MATRIX_TYPES, "V": VECTOR_TYPES, "B": BOOL_VECTOR_TYPES}[pattern]
-            if argument not in allowed or generic.setdefault(pattern, argument) != argument:
-                return None
-    if "V" in generic and "B" in generic and generic["V"][-1] != generic["B"][-1]:
+        if index in literals and argument == "int" and pattern in ("u", "U") and not _accepts(pattern, argument):
+            argument = "uint"
+            converted[index] = "uint"                 # a literal 7 where a uint goes: 7u
+        if allow_conversion and not _accepts(pattern, argument) and component_type(argument) in ("int", "uint") \
+                and argument not in MATRIX_TYPES:
+            as_float = vector_type("float", vector_size(argument))
+            if _accepts(pattern, as_float):
+                argument = converted[index] = as_float
+        if not _accepts(pattern, argument):
+            return None
+        if pattern not in _FIXED and generic.setdefault(pattern, argument) != argument:
+            return None
+    sizes = {vector_size(t) for p, t in generic.items() if p in ("V", "IV", "UV", "B")}
+    if len(sizes) > 1:
         return None                                   # mix(vec3, vec3, bvec2)
-    if "V" in generic:
-        generic["outer"], generic["BV"] = f"mat{generic['V'][-1]}", f"bvec{generic['V'][-1]}"
-    if "B" in generic:
-        generic["BV"] = generic["B"]
+    for pattern in ("T", "I", "U", "V", "IV", "UV", "B"):
+        if pattern in generic:
+            n = vector_size(generic[pattern])
+            generic.update({"outer": f"mat{n}", "BV": vector_type("bool", n), "IT": vector_type("int", n),
+                            "UT": vector_type("uint", n), "TI": vector_type("float", n),
+                            "TU": vector_type("float", n)})
     return generic, converted
 
 
@@ -87,17 +104,22 @@ BUILTINS = {
     **_declare(_T2, "pow"),
     # common (8.3)
     **_declare(_T1, "floor", "ceil", "trunc", "round", "roundEven", "fract"),
-    **_declare(_T1, "abs", "sign", integer_overload=True),
+    **_declare(((("I",), "I"),) + _T1, "abs", "sign"),
     **_declare(_T2 + ((("T", "f"), "T"),), "mod"),
-    **_declare(_T2 + ((("T", "f"), "T"),), "min", "max", integer_overload=True),
-    **_declare(((("T", "T", "T"), "T"), (("T", "f", "f"), "T")), "clamp", integer_overload=True),
+    **_declare(((("I", "I"), "I"), (("I", "i"), "I"), (("U", "U"), "U"), (("U", "u"), "U")) + _T2
+               + ((("T", "f"), "T"),), "min", "max"),
+    **_declare(((("I", "I", "I"), "I"), (("I", "i", "i"), "I"), (("U", "U", "U"), "U"), (("U", "u", "u"), "U"),
+                (("T", "T", "T"), "T"), (("T", "f", "f"), "T")), "clamp"),
     **_declare(((("T", "T", "T"), "T"), (("T", "T", "f"), "T"), (("V", "V", "B"), "V")), "mix"),
     **_declare(_T2 + ((("f", "T"), "T"),), "step"),
     **_declare(((("T", "T", "T"), "T"), (("f", "f", "T"), "T")), "smoothstep"),
     **_declare(((("T", "T", "T"), "T"),), "fma"),
     **_declare(((("f",), "b"), (("V",), "BV")), "isnan", "isinf"),
-    **_declare(((("f",), "i"),), "floatBitsToInt"),           # vector forms: with ivec
-    **_declare(((("i",), "f"),), "intBitsToFloat"),
+    **_declare(((("T",), "IT"),), "floatBitsToInt"),
+    **_declare(((("T",), "UT"),), "floatBitsToUint"),
+    **_declare(((("I",), "TI"),), "intBitsToFloat"),
+    **_declare(((("U",), "TU"),), "uintBitsToFloat"),
+    **_declare(((("T",), "T"),), "modf"),                   # fraction, whole = modf(x): two results
     # geometric (8.4)
     **_declare(((("T",), "f"),), "length"),
     **_declare(((("T", "T"), "f"),), "distance", "dot"),
@@ -107,8 +129,10 @@ BUILTINS = {
     **_declare(_T2, "reflect"),
     **_declare(((("T", "T", "f"), "T"),), "refract"),
     # vector relational (8.6)
-    **_declare(((("V", "V"), "BV"),), "lessThan", "lessThanEqual", "greaterThan", "greaterThanEqual"),
-    **_declare(((("V", "V"), "BV"), (("B", "B"), "BV")), "equal", "notEqual"),
+    **_declare(((("V", "V"), "BV"), (("IV", "IV"), "BV"), (("UV", "UV"), "BV")), "lessThan", "lessThanEqual",
+               "greaterThan", "greaterThanEqual"),
+    **_declare(((("V", "V"), "BV"), (("IV", "IV"), "BV"), (("UV", "UV"), "BV"), (("B", "B"), "BV")), "equal",
+               "notEqual"),
     **_declare(((("B",), "b"),), "any", "all"),
     "not_": Builtin("not_", ((("B",), "BV"),), glsl_name="not"),
     # matrix (8.5)

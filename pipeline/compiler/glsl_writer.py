@@ -4,7 +4,7 @@ sources moderngl compiles, so one Python source is drawn by both pipelines.
 The translation follows the type checker (typecheck.py), so whatever the emulator compiles translates, and
 what cannot be translated was refused there, in both pipelines. Expressions keep the tree as written (Mesa
 regroups it as the emulator does, compiler/reassociate.py); GLSL's implicit int -> float conversions are
-written out as float(...); float literals are written as the float32 value the emulator uses, in the
+written out as float(...) (vec3(...) for an ivec3), a literal standing for a uint as 7u; float literals are written as the float32 value the emulator uses, in the
 shortest decimal that reads back as it. The user's names are kept, except a local or helper whose name
 GLSL reserves (builtins.RESERVED_WORDS) or an output takes, which gets a `_1` suffix (gl_Position: position)."""
 import ast
@@ -47,13 +47,15 @@ def _literal(value, type_name):
         return "true" if value else "false"
     if type_name == "int":
         return str(int(value))
+    if type_name == "uint":
+        return f"{int(value)}u"
     if type_name == "float":
         number = np.float32(value)
         if not np.isfinite(number):
             raise ShaderCompileError(f"{value!r}: GLSL has no literal for an infinity or a NaN")
         text = str(number)
         return text if any(c in text for c in ".e") else text + ".0"
-    components = [_literal(c, "float") for c in value._c]
+    components = [_literal(c, shading_types.component_type(type_name)) for c in value._c]
     return f"{type_name}({', '.join(components)})"
 
 
@@ -269,6 +271,12 @@ class _Function:
         return f"{renamed} = "
 
     def tuple_assignment(self, node, target, value, pad):
+        if isinstance(value, ast.Call):          # fraction, whole = modf(x): GLSL's out parameter takes whole
+            fraction, whole = target.elts
+            declaration = self.declaration(whole.id, node)
+            declare = [f"{pad}{declaration[:-3]};"] if declaration != f"{self.names[whole.id]} = " else []
+            return declare + [f"{pad}{self.assigned(fraction, node)}{self.callee(value)}"
+                              f"({self.expression(value.args[0])}, {self.names[whole.id]});"]
         # a, b = x, y reads every value before assigning any: through temporaries where a value reads a target
         targets = {_root(element) for element in target.elts}
         if not any(isinstance(n, ast.Name) and n.id in targets for v in value.elts for n in ast.walk(v)):
@@ -329,10 +337,11 @@ class _Function:
     # --- expressions ---
 
     def expression(self, node, parent=-1, right=False):
-        if typecheck.position(node) in self.types.converted and self.types.type_of(node) == "int":
+        to = self.types.converted.get(typecheck.position(node))
+        if to is not None and self.types.type_of(node) != to:     # an int or uint (vector) where a float one goes
             if isinstance(node, ast.Constant):
-                return _literal(node.value, "float")                    # 4 where a float goes: 4.0
-            return f"float({self.term(node)[0]})"
+                return _literal(node.value, to)                        # 4 where a float goes: 4.0
+            return f"{to}({self.term(node)[0]})"
         text, precedence = self.term(node)
         if precedence < parent or (right and precedence == parent):
             return f"({text})"

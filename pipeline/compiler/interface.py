@@ -26,7 +26,7 @@ _CHEAP_CALLS = {"vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "float", "dot", 
 @dataclass
 class Variable:
     name: str
-    type: str                 # GLSL type name: "float", "vec3", "mat4", "int", "bool", "vec3[4]"
+    type: str                 # GLSL type name: "float", "vec3", "mat4", "int", "uvec2", "bool", "vec3[4]"
     interpolation: str = "smooth"
     struct: object = None     # the @struct class of a struct uniform (or of its elements, for an array)
 
@@ -145,9 +145,9 @@ def describe(function, kind):
             raise ShaderCompileError(f"{where}: parameter {parameter.name!r} needs a type annotation")
         annotation = annotations[parameter.name]
         variable = Variable(parameter.name, _type_name(annotation, f"{where}, {parameter.name}"))
-        if variable.type.startswith("bvec"):
-            raise ShaderCompileError(f"{where}: {parameter.name!r} is a {variable.type}: bvec attributes and uniforms "
-                                     "are not supported yet (bvecs are values of shader code)")
+        if shading_types.component_type(variable.type) == "bool" and parameter.kind != parameter.KEYWORD_ONLY:
+            raise ShaderCompileError(f"{where}: input {parameter.name!r} is a {variable.type}: GLSL has no bool "
+                                     "attributes or varyings (use an int, or a uniform)")
         element = annotation.element if isinstance(annotation, shading_types.ArrayType) else annotation
         if shading_types.is_struct(element):
             if parameter.kind != parameter.KEYWORD_ONLY:
@@ -172,12 +172,13 @@ def describe(function, kind):
             if isinstance(annotation, Qualified):
                 annotation, interpolation = annotation.type, annotation.interpolation
             type_name = _type_name(annotation, f"{where}, output {name}")
-            if type_name == "int" and interpolation != "flat":
-                raise ShaderCompileError(f"{where}: varying {name!r} is an int: declare it flat(int) "
+            component = shading_types.component_type(type_name)
+            if component in ("int", "uint") and interpolation != "flat":
+                raise ShaderCompileError(f"{where}: varying {name!r} is an {type_name}: declare it flat({type_name}) "
                                          "(GLSL 3.30 section 4.3.4: integer varyings are not interpolated)")
-            if type_name == "bool" or type_name.startswith(("mat", "bvec")) or "[" in type_name \
+            if component not in ("float", "int", "uint") or type_name.startswith("mat") or "[" in type_name \
                     or shading_types.is_struct(annotation):
                 raise ShaderCompileError(f"{where}: varying {name!r} of type {type_name} is not supported "
-                                         "(float, vecN and flat int varyings only)")
+                                         "(float and vector varyings, and flat integer ones)")
             interface.outputs.append(Variable(name, type_name, interpolation))
     return interface

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numba
 
-from ..kernels import fragment_loop, interface, vertex_loop
+from ..kernels import denormals, fragment_loop, interface, vertex_loop
 from .errors import ShaderCompileError, explain
 from . import typecheck
 from .transform import python_shader, transform
@@ -30,10 +30,11 @@ _struct_registry = {}   # module key -> the program's uniform struct classes, re
 IMPORTS = """\
 import numpy as np
 from numba import prange
-from pipeline.shading.types import vec2, vec3, vec4
+from pipeline.shading.types import vec2, vec3, vec4, ivec2, ivec3, ivec4, uvec2, uvec3, uvec4, bvec2, bvec3, bvec4
 from pipeline.shading.storage import *
-from pipeline.shading.integer import floatBitsToInt
+from pipeline.shading.integer import floatBitsToInt, uint_wrap
 from pipeline.kernels.jit import kernel, parallel_kernel
+from pipeline.kernels.denormals import flush_denormals, restore_fp_state
 from pipeline.raster.rasterizer import (snap, signed_area, edge_setup, pixel_bounds, covered_span,
                                         covered_span_narrow, owns_rows, BAND_BITS, NARROW)
 from pipeline.raster.interpolation import setup_deltas, plane, evaluate
@@ -87,6 +88,16 @@ class CompiledProgram:
         # the Python functions that call the loops, generated from their declared parameters
         self.call_vertex_kernel = interface.vertex_kernel(self.program).caller()
         self.call_fragment_kernel = interface.fragment_kernel(self.program).caller()
+        if self.debug:       # the loops run as Python in this thread: its float state restored even on an error
+            self.call_vertex_kernel = _restoring_fp_state(self.call_vertex_kernel)
+            self.call_fragment_kernel = _restoring_fp_state(self.call_fragment_kernel)
+
+
+def _restoring_fp_state(call):
+    def restoring(*arguments):
+        with denormals.flushed_denormals():
+            return call(*arguments)
+    return restoring
 
 
 def _module_source(program, key, variant):

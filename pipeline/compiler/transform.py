@@ -76,25 +76,29 @@ class _GlslSemantics(ast.NodeTransformer):
 
     def __init__(self, names, types):
         self.names, self.conversions, self.integer_operations = names, types.conversions, types.integer_operations
-        self.written, self.arrays, self.structs = types.written, types.arrays, types.structs
+        self.written, self.arrays, self.structs, self.casts = types.written, types.arrays, types.structs, types.casts
 
     def visit(self, node):
         node = super().visit(node)
         if isinstance(node, ast.expr) and hasattr(node, "end_col_offset") and position(node) in self.conversions:
-            return _call(self.names["float32"], [node], node)
+            to = self.conversions[position(node)]
+            return _call(self.names["float32" if to == "float" else to], [node], node)
         return node
 
     def _integer_operation(self, op, left, right, where):
-        """GLSL's meaning of an int operation (shading/integer.py)."""
-        function = _INTEGER_FUNCTIONS.get(type(op))
+        """GLSL's meaning of a scalar int or uint operation (shading/integer.py)."""
+        kind = self.integer_operations[position(where)]
+        function = _INTEGER_FUNCTIONS[kind].get(type(op))
         if function is not None:
             return _call(self.names[function], [left, right], where)
-        return _call(self.names["int_wrap"], [ast.copy_location(ast.BinOp(left, op, right), where)], where)
+        return _call(self.names[f"{kind}_wrap"], [ast.copy_location(ast.BinOp(left, op, right), where)], where)
 
     def visit_Call(self, node):
         self.generic_visit(node)
         if position(node) in self.arrays:              # array(T, N)(a, b, ...): the tuple (a, b, ...)
             return ast.copy_location(ast.Tuple(node.args, ast.Load()), node)
+        if position(node) in self.casts:               # int(x), uint(x): GLSL's conversion
+            return _call(self.names[self.casts[position(node)]], node.args, node)
         return node
 
     def visit_BinOp(self, node):
@@ -106,7 +110,7 @@ class _GlslSemantics(ast.NodeTransformer):
     def visit_UnaryOp(self, node):
         self.generic_visit(node)
         if position(node) in self.integer_operations:
-            return _call(self.names["int_wrap"], [node], node)
+            return _call(self.names[f"{self.integer_operations[position(node)]}_wrap"], [node], node)
         return node
 
     def visit_AugAssign(self, node):
@@ -166,8 +170,10 @@ class _GlslSemantics(ast.NodeTransformer):
         return ast.Name(name, ast.Load())
 
 
-_INTEGER_FUNCTIONS = {ast.FloorDiv: "int_divide", ast.Mod: "int_remainder", ast.LShift: "shift_left",
-                      ast.RShift: "shift_right"}
+_INTEGER_FUNCTIONS = {
+    "int": {ast.FloorDiv: "int_divide", ast.Mod: "int_remainder", ast.LShift: "shift_left", ast.RShift: "shift_right"},
+    "uint": {ast.FloorDiv: "uint_divide", ast.Mod: "uint_remainder", ast.LShift: "uint_shift_left",
+             ast.RShift: "uint_shift_right"}}
 
 
 class _DiscardToReturn(ast.NodeTransformer):
@@ -214,8 +220,7 @@ class _PipelineNames:
     """The names the rewritten code binds the pipeline's objects to, and its temporaries: none of them appears
     in the shader's module."""
     OBJECTS = {"float32": np.float32, **{name: getattr(integer, name) for name in integer.__all__},
-               **{name: cls for name, cls in shading_types.TYPES.items() if name.startswith(("vec", "mat"))},
-               **shading_types.BOOL_VECTORS}
+               **{name: cls for name, cls in shading_types.TYPES.items() if name not in shading_types.SCALAR_TYPES}}
 
     def __init__(self, namespace, functions, structs):
         self.taken = _names_in(namespace, functions)

@@ -17,14 +17,13 @@ import numpy as np
 
 from ..shading import types as shading_types
 from ..shading.qualifiers import Qualified, discard
-from .builtins import BY_OBJECT, FLOAT_TYPES, MATRIX_TYPES, is_reserved
+from ..shading.types import MATRIX_TYPES, SCALAR_TYPES, VECTOR_TYPES, component_type, vector_size, vector_type
+from .builtins import BY_OBJECT, FLOAT_TYPES, is_reserved
 from .errors import ShaderCompileError, located
 from .interface import module_helpers, source_tree
 
-VECTOR_TYPES = ("vec2", "vec3", "vec4")
-_CONSTRUCTORS = {id(cls): name for name, cls in {**shading_types.TYPES, **shading_types.BOOL_VECTORS}.items()
-                 if name not in ("float", "int")}
-BOOL_VECTOR_TYPES = tuple(shading_types.BOOL_VECTORS)
+_CONSTRUCTORS = {id(cls): name for name, cls in shading_types.TYPES.items() if name not in SCALAR_TYPES}
+_INTEGERS = ("int", "uint")
 _OPERATORS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.FloorDiv: "//", ast.Mod: "%",
               ast.Pow: "**", ast.MatMult: "@", ast.BitAnd: "&", ast.BitOr: "|", ast.BitXor: "^",
               ast.LShift: "<<", ast.RShift: ">>"}
@@ -75,8 +74,10 @@ class FunctionTypes:
     returns: object = None                      # a type name; a tuple of them (vertex); None for void
     variables: dict = field(default_factory=dict)   # local name -> type, in order of first assignment
     expressions: dict = field(default_factory=dict)  # id(ast node) -> type
-    converted: set = field(default_factory=set)      # positions of the int expressions GLSL converts to float
-    integer_operations: set = field(default_factory=set)  # positions of the int operations that need GLSL's meaning
+    converted: dict = field(default_factory=dict)    # position of an int or uint value GLSL converts -> float type
+    integer_operations: dict = field(default_factory=dict)  # position of a scalar int or uint operation that needs
+    #                                                      GLSL's meaning -> "int" or "uint"
+    casts: dict = field(default_factory=dict)        # position of int(x) or uint(x) -> the shading/integer function
     written: dict = field(default_factory=dict)      # position of a vector or matrix written in part -> its type
     arrays: set = field(default_factory=set)         # positions of the array constructions `array(T, N)(...)`
     calls: dict = field(default_factory=dict)        # id(ast.Call) -> FunctionTypes of the helper called
@@ -97,11 +98,20 @@ class ShaderTypes:
     helpers: list                               # FunctionTypes of every helper instance, callees first
     structs: dict = field(default_factory=dict)  # struct name -> @struct class, in order of first use
 
+    def _merged(self, what):
+        return {k: v for function in (self.shader, *self.helpers) for k, v in getattr(function, what).items()}
+
     @property
     def conversions(self):
-        """Positions of the int expressions converted to float, in the shader and its helpers (all in one file;
-        converting a value that is already a float changes nothing, so one set serves every instance)."""
-        return set().union(self.shader.converted, *(helper.converted for helper in self.helpers))
+        """Position of each int or uint value converted to a float type -> that type, in the shader and its
+        helpers (all in one file; converting a value that is already a float changes nothing, so one table
+        serves every instance)."""
+        return self._merged("converted")
+
+    @property
+    def casts(self):
+        """Position of each int(x) and uint(x) -> the shading/integer.py function that converts x."""
+        return self._merged("casts")
 
     @property
     def written(self):
@@ -115,9 +125,9 @@ class ShaderTypes:
 
     @property
     def integer_operations(self):
-        """Positions of the int operations that need GLSL's 32-bit meaning (+ - * // % << >>, unary -, and their
-        augmented assignments), in the shader and its helpers."""
-        return set().union(self.shader.integer_operations, *(helper.integer_operations for helper in self.helpers))
+        """Position of each scalar int or uint operation that needs GLSL's 32-bit meaning (+ - * // % << >>, unary
+        - and ~, and their augmented assignments) -> "int" or "uint", in the shader and its helpers."""
+        return self._merged("integer_operations")
 
 
 def check(interface, debug=False):
@@ -196,7 +206,7 @@ class _Program:
                 raise caller.error(line, f"{function.__name__} takes {len(names)} arguments, given "
                                          f"{len(argument_types)}")
             for (name, declared), given in zip(parameters, argument_types):
-                if declared != given and not (declared == "float" and given == "int"):
+                if not convertible(given, declared):
                     raise caller.error(line, f"{function.__name__}'s parameter {name} is {declared}, given {given}")
             self.instances[key] = _Checker(self, function, "helper", parameters).run()
             self.order.append(self.instances[key])
@@ -208,6 +218,22 @@ def _annotations(function):
         return inspect.get_annotations(function, eval_str=True)
     except Exception:
         return {}
+
+
+def convertible(given, wanted, literal=False):
+    """Whether GLSL takes a value of type `given` where a `wanted` goes: the same type, an int or uint scalar or
+    vector where the float type of its size goes (GLSL 3.30 section 4.1.10), or (`literal`) a non-negative int
+    literal where a uint goes."""
+    if given == wanted or (literal and given == "int" and wanted == "uint"):
+        return True
+    return component_type(given) in _INTEGERS and given not in MATRIX_TYPES and \
+        vector_type("float", vector_size(given)) == wanted
+
+
+def _is_literal(node):
+    """A non-negative int literal: it may stand for a uint (GLSL spells it 7u)."""
+    value = _constant_int(node)
+    return value is not None and value >= 0
 
 
 def _annotation_type(annotation):
@@ -245,8 +271,21 @@ class _Checker:
             values[name] = cell.cell_contents
         return values
 
-    def convert(self, node):
-        self.types.converted.add(position(node))
+    def convert(self, node, to="float"):
+        self.types.converted[position(node)] = to
+
+    def coerce(self, node, given, wanted):
+        """Whether the value `node` of type `given` may go where a `wanted` goes (convertible()); a conversion
+        is recorded, and a literal standing for a uint is typed uint."""
+        if given == wanted:
+            return True
+        if not convertible(given, wanted, _is_literal(node)):
+            return False
+        if wanted == "uint":
+            self.types.expressions[id(node)] = "uint"
+        else:
+            self.convert(node, wanted)
+        return True
 
     def error(self, line, reason):
         return ShaderCompileError(located(self.function, line, self.kind, reason))
@@ -348,6 +387,9 @@ class _Checker:
         if len(node.targets) != 1:
             raise self.error(node.lineno, "chained assignment (a = b = ...): assign each variable on its own")
         target = node.targets[0]
+        if isinstance(target, ast.Tuple) and isinstance(node.value, ast.Call) and \
+                getattr(BY_OBJECT.get(id(self.outer.get(getattr(node.value.func, "id", None)))), "name", "") == "modf":
+            return self.two_results(target, node)
         if isinstance(target, ast.Tuple):
             if not isinstance(node.value, ast.Tuple) or len(node.value.elts) != len(target.elts):
                 raise self.error(node.lineno, "unpacking: assign each variable on its own")
@@ -355,6 +397,17 @@ class _Checker:
                 self.assign(name, self.expression(value), node, value)
             return
         self.assign(target, self.expression(node.value), node, node.value)
+
+    def two_results(self, target, node):
+        """`fraction, whole = modf(x)`: GLSL's modf(x, out whole), whose two results go to two variables."""
+        names = [t.id for t in target.elts if isinstance(t, ast.Name)]
+        if len(target.elts) != 2 or len(names) != 2 or names[0] == names[1]:
+            raise self.error(node.lineno, "modf gives two values: assign them to two variables, "
+                                          "fraction, whole = modf(x)")
+        self.two_results_call = node.value
+        result = self.expression(node.value)
+        for name in target.elts:
+            self.assign(name, result, node, node.value)
 
     def statement_AnnAssign(self, node):
         if not isinstance(node.target, ast.Name):
@@ -397,24 +450,20 @@ class _Checker:
             result = members[target.attr]
         elif isinstance(target, ast.Attribute):
             base = self.part(target.value, statement)
-            vectors = VECTOR_TYPES + BOOL_VECTOR_TYPES
-            indices = shading_types._swizzle(target.attr, int(base[-1])) if base in vectors else None
+            indices = shading_types._swizzle(target.attr, vector_size(base)) if base in VECTOR_TYPES else None
             if indices is None:
                 raise self.error(statement.lineno, f"{base} has no component or swizzle {target.attr!r}")
             if len(set(indices)) != len(indices):
                 raise self.error(statement.lineno, f"the swizzle {target.attr!r} names a component twice: it cannot "
                                                    "be written")
-            prefix = "b" if base in BOOL_VECTOR_TYPES else ""
-            result = ("bool" if prefix else "float") if len(indices) == 1 else f"{prefix}vec{len(indices)}"
+            result = vector_type(component_type(base), len(indices))
         elif isinstance(target, ast.Subscript):
             base = self.part(target.value, statement)
-            if self.expression(target.slice) != "int":
-                raise self.error(statement.lineno, f"an index is an int, not {self.type_of(target.slice)}")
+            self.index(target.slice, statement.lineno)
             parts = shading_types.array_parts(base)
-            if parts is None and base not in (*VECTOR_TYPES, *MATRIX_TYPES, *BOOL_VECTOR_TYPES):
+            if parts is None and base not in (*VECTOR_TYPES, *MATRIX_TYPES):
                 raise self.error(statement.lineno, f"{base} cannot be indexed")
-            result = parts[0] if parts else "float" if base in VECTOR_TYPES else \
-                "bool" if base in BOOL_VECTOR_TYPES else f"vec{base[-1]}"
+            result = parts[0] if parts else f"vec{base[-1]}" if base in MATRIX_TYPES else component_type(base)
         else:
             raise self.error(statement.lineno, f"{ast.unparse(target)} cannot be assigned to")
         if not isinstance(target, ast.Name):
@@ -428,9 +477,7 @@ class _Checker:
     def assign(self, target, value_type, statement, value):
         if not isinstance(target, ast.Name):
             wanted = self.part(target, statement)
-            if value_type == "int" and wanted == "float":
-                self.convert(value)
-            elif value_type != wanted:
+            if not self.coerce(value, value_type, wanted):
                 raise self.error(statement.lineno, f"{ast.unparse(target)} is {wanted}; it cannot be given {value_type}")
             return
         if value_type is None:
@@ -441,9 +488,7 @@ class _Checker:
             self.scope[name] = value_type
             self._first_assignment(name, value_type, statement)
         elif known != value_type:
-            if known == "float" and value_type == "int":
-                self.convert(value)
-            else:
+            if not self.coerce(value, value_type, known):
                 what = "parameter" if name in dict(self.types.parameters) else "variable"
                 raise self.error(statement.lineno, f"{what} {name} is {known}; assigning {value_type} would change "
                                                    "its type (use a new variable)")
@@ -490,7 +535,7 @@ class _Checker:
             return
         if self.kind == "fragment":
             got = self.expression(node.value) if node.value is not None else "nothing"
-            if got != "vec4":
+            if not self.coerce(node.value, got, "vec4"):
                 raise self.error(node.lineno, f"returns {got}: a fragment shader returns the colour, a vec4")
             return
         outputs = self.interface.outputs
@@ -502,9 +547,7 @@ class _Checker:
         expected = ["vec4", *(v.type for v in outputs)]
         for value, name, wanted in zip(values, names, expected):
             got = self.expression(value)
-            if got == "int" and wanted == "float":
-                self.convert(value)
-            elif got != wanted:
+            if not self.coerce(value, got, wanted):
                 raise self.error(node.lineno, f"returns {got} for {name}, which is {wanted}")
         if isinstance(node.value, ast.Tuple):
             self.types.expressions[id(node.value)] = tuple(expected)
@@ -560,8 +603,10 @@ class _Checker:
         if isinstance(value, bool):
             return "bool"
         if isinstance(value, int):
+            if 2 ** 31 <= value < 2 ** 32:
+                return "uint"                   # too large for an int: a uint literal (GLSL 4000000000u)
             if not -2 ** 31 <= value < 2 ** 31:
-                raise self.error(node.lineno, f"{value} does not fit a 32-bit int")
+                raise self.error(node.lineno, f"{value} fits neither a 32-bit int nor a uint")
             return "int"
         if isinstance(value, float):
             return "float"
@@ -586,29 +631,29 @@ class _Checker:
                 raise self.error(node.lineno, f"struct {owner_type} has no member {node.attr!r} "
                                               f"(it has {', '.join(members)})")
             return members[node.attr]
-        if owner_type in VECTOR_TYPES + BOOL_VECTOR_TYPES:
-            indices = shading_types._swizzle(node.attr, int(owner_type[-1]))
+        if owner_type in VECTOR_TYPES:
+            indices = shading_types._swizzle(node.attr, vector_size(owner_type))
             if indices is None:
                 raise self.error(node.lineno, f"{owner_type} has no component or swizzle {node.attr!r}")
-            prefix = "b" if owner_type in BOOL_VECTOR_TYPES else ""
-            return ("bool" if prefix else "float") if len(indices) == 1 else f"{prefix}vec{len(indices)}"
+            return vector_type(component_type(owner_type), len(indices))
         raise self.error(node.lineno, f"{owner_type} has no attribute {node.attr!r}")
+
+    def index(self, node, line):
+        got = self.expression(node)
+        if got not in _INTEGERS:
+            raise self.error(line, f"an index is an int, not {got}")
 
     def expression_Subscript(self, node):
         owner = self.expression(node.value)
-        index = self.expression(node.slice)
-        if index != "int":
-            raise self.error(node.lineno, f"an index is an int, not {index}")
+        self.index(node.slice, node.lineno)
         parts = shading_types.array_parts(owner)
         if parts is not None:
             constant = _constant_int(node.slice)
             if constant is not None and not 0 <= constant < parts[1]:
                 raise self.error(node.lineno, f"index {constant} is outside {owner} (0 to {parts[1] - 1})")
             return parts[0]
-        if owner in BOOL_VECTOR_TYPES:
-            return "bool"
         if owner in VECTOR_TYPES:
-            return "float"
+            return component_type(owner)
         if owner in MATRIX_TYPES:
             return f"vec{owner[-1]}"
         raise self.error(node.lineno, f"{owner} cannot be indexed")
@@ -620,12 +665,14 @@ class _Checker:
                 raise self.error(node.lineno, f"not {operand}: `not` takes a bool")
             return "bool"
         if isinstance(node.op, ast.Invert):
-            if operand != "int":
-                raise self.error(node.lineno, f"~{operand}: ~ is for ints")
-            return "int"
-        if operand == "int" and isinstance(node.op, ast.USub) and not isinstance(node.operand, ast.Constant):
-            self.types.integer_operations.add(position(node))              # -INT_MIN wraps
-        if operand in ("int", *FLOAT_TYPES, *MATRIX_TYPES):
+            if component_type(operand) not in _INTEGERS:
+                raise self.error(node.lineno, f"~{operand}: ~ is for integers")
+            if operand == "uint":
+                self.types.integer_operations[position(node)] = "uint"     # ~ of the 32 bits
+            return operand
+        if operand in _INTEGERS and isinstance(node.op, ast.USub) and not isinstance(node.operand, ast.Constant):
+            self.types.integer_operations[position(node)] = operand        # -INT_MIN wraps, -1u is 0xffffffff
+        if component_type(operand) in ("float", *_INTEGERS):
             return operand
         raise self.error(node.lineno, f"-{operand}: not defined")
 
@@ -635,43 +682,67 @@ class _Checker:
 
     def binary(self, op, left, right, node, left_node, right_node):
         symbol = _OPERATORS[type(op)]
-        what = f"{left} {symbol} {right}"
         if isinstance(op, ast.Pow):
             raise self.error(node.lineno, "** : use pow(x, y)")
         if isinstance(op, ast.MatMult):
             raise self.error(node.lineno, "@ : matrices multiply with *, as in GLSL")
-        if not isinstance(op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
-            if left == right == "int":
-                if not isinstance(op, (ast.BitAnd, ast.BitOr, ast.BitXor)):
-                    self.types.integer_operations.add(position(node))      # //, %, << and >>: GLSL's meaning
-                return "int"
-            instead = {ast.FloorDiv: "floor(a / b)", ast.Mod: "mod(a, b)"}.get(type(op))
-            raise self.error(node.lineno, f"{what}: {symbol} is for ints" + (f"; for floats use {instead}" if instead else ""))
-        if left == right == "int":
+        # an int literal next to a uint is a uint (GLSL: 7u)
+        if component_type(left) == "uint" and right == "int" and self.coerce(right_node, right, "uint"):
+            right = "uint"
+        if component_type(right) == "uint" and left == "int" and self.coerce(left_node, left, "uint"):
+            left = "uint"
+        what = f"{left} {symbol} {right}"
+        arithmetic = isinstance(op, (ast.Add, ast.Sub, ast.Mult, ast.Div))
+        integers = all(component_type(t) in _INTEGERS and t not in MATRIX_TYPES for t in (left, right))
+        if integers:
             if isinstance(op, ast.Div):
-                raise self.error(node.lineno, "int / int: Python and GLSL disagree on it; write a // b for GLSL's "
-                                              "integer division, or float(a) / b")
-            self.types.integer_operations.add(position(node))              # wraps at 32 bits
-            return "int"
-        # an int next to a float, vector or matrix is converted to float (GLSL 3.30 section 4.1.10)
-        if left == "int" and right != "bool":
-            self.convert(left_node)
-            left = "float"
-        if right == "int" and left != "bool":
-            self.convert(right_node)
-            right = "float"
+                raise self.error(node.lineno, f"{what}: Python and GLSL disagree on it; write a // b for "
+                                              "GLSL's integer division, or float(a) / b")
+            result = self.integer_result(op, left, right, node)
+            if result in _INTEGERS and not isinstance(op, (ast.BitAnd, ast.BitOr, ast.BitXor)):
+                self.types.integer_operations[position(node)] = result    # 32-bit wrap, //, %, shifts
+            return result
+        if not arithmetic:
+            instead = {ast.FloorDiv: "floor(a / b)", ast.Mod: "mod(a, b)"}.get(type(op))
+            raise self.error(node.lineno, f"{what}: {symbol} is for integers" +
+                             (f"; for floats use {instead}" if instead else ""))
+        # an int or uint next to a float, vector or matrix is converted to float (GLSL 3.30 section 4.1.10)
+        for side, node_ in ((0, left_node), (1, right_node)):
+            operand, other = (left, right) if side == 0 else (right, left)
+            if component_type(operand) in _INTEGERS and component_type(other) == "float":
+                converted = vector_type("float", vector_size(operand))
+                self.convert(node_, converted)
+                left, right = (converted, right) if side == 0 else (left, converted)
         if left == right and left in (*FLOAT_TYPES, *MATRIX_TYPES):
             return left
-        if left == "float" and right in (*VECTOR_TYPES, *MATRIX_TYPES):
+        if left == "float" and right in (*FLOAT_TYPES, *MATRIX_TYPES):
             return right
-        if right == "float" and left in (*VECTOR_TYPES, *MATRIX_TYPES):
+        if right == "float" and left in (*FLOAT_TYPES, *MATRIX_TYPES):
             return left
-        if isinstance(op, ast.Mult) and left in MATRIX_TYPES and right in VECTOR_TYPES and left[-1] == right[-1]:
+        if isinstance(op, ast.Mult) and left in MATRIX_TYPES and right in FLOAT_TYPES and left[-1] == right[-1]:
             return right
-        if isinstance(op, ast.Mult) and left in VECTOR_TYPES and right in MATRIX_TYPES and left[-1] == right[-1]:
+        if isinstance(op, ast.Mult) and left in FLOAT_TYPES and right in MATRIX_TYPES and left[-1] == right[-1]:
             return left
-        same_kind = left in VECTOR_TYPES and right in VECTOR_TYPES or left in MATRIX_TYPES and right in MATRIX_TYPES
-        raise self.error(node.lineno, f"{what}: {'sizes differ' if same_kind else 'not defined'}")
+        same_kind = left in FLOAT_TYPES and right in FLOAT_TYPES or left in MATRIX_TYPES and right in MATRIX_TYPES
+        raise self.error(node.lineno, f"{left} {symbol} {right}: {'sizes differ' if same_kind else 'not defined'}")
+
+    def integer_result(self, op, left, right, node):
+        """The type of an operation on two integer operands (GLSL 3.30 section 5.9)."""
+        what = f"{left} {_OPERATORS[type(op)]} {right}"
+        left_size, right_size = vector_size(left), vector_size(right)
+        if isinstance(op, (ast.LShift, ast.RShift)):      # either signedness on either side; the left's type
+            if left_size == 1 and right_size > 1 or 1 < left_size != right_size > 1:
+                raise self.error(node.lineno, f"{what}: shift a vector by a scalar or by a vector of its size, a "
+                                              "scalar by a scalar")
+            return left
+        if component_type(left) != component_type(right):
+            raise self.error(node.lineno, f"{what}: int and uint do not mix in GLSL 3.30; convert one with "
+                                          "uint(x) or int(x)")
+        if left_size == right_size or right_size == 1:
+            return left
+        if left_size == 1:
+            return right
+        raise self.error(node.lineno, f"{what}: sizes differ")
 
     def expression_Compare(self, node):
         if len(node.ops) != 1:
@@ -679,12 +750,13 @@ class _Checker:
         op = type(node.ops[0])
         if op not in _COMPARISONS:
             raise self.error(node.lineno, f"{ast.unparse(node)}: `is` and `in` have no GLSL meaning")
-        left, right = self.expression(node.left), self.expression(node.comparators[0])
-        numbers_ = ("int", "float")
-        if left in numbers_ and right in numbers_:
-            if left != right:
-                self.convert(node.left if left == "int" else node.comparators[0])
-            return "bool"
+        left_node, right_node = node.left, node.comparators[0]
+        left, right = self.expression(left_node), self.expression(right_node)
+        if left in ("float", *_INTEGERS) and right in ("float", *_INTEGERS):
+            if self.coerce(right_node, right, left) or self.coerce(left_node, left, right):
+                return "bool"
+            raise self.error(node.lineno, f"{left} {_COMPARISONS[op]} {right}: int and uint do not mix in GLSL "
+                                          "3.30; convert one with uint(x) or int(x)")
         if left == right == "bool" and op in (ast.Eq, ast.NotEq):
             return "bool"
         raise self.error(node.lineno, f"{left} {_COMPARISONS[op]} {right}: compare scalars (vectors: not supported yet)")
@@ -699,11 +771,10 @@ class _Checker:
     def expression_IfExp(self, node):
         self.condition(node.test)
         body, orelse = self.expression(node.body), self.expression(node.orelse)
-        if body == orelse:
+        if self.coerce(node.orelse, orelse, body):
             return body
-        if {body, orelse} == {"int", "float"}:
-            self.convert(node.body if body == "int" else node.orelse)
-            return "float"
+        if self.coerce(node.body, body, orelse):
+            return orelse
         raise self.error(node.lineno, f"the two values of a conditional expression are {body} and {orelse}: "
                                       "they must have the same type")
 
@@ -735,8 +806,11 @@ class _Checker:
             return self.construct(_CONSTRUCTORS[id(target)], node, arguments)
         if isinstance(target, type) and target in shading_types.SCALAR_NAMES:
             result = shading_types.SCALAR_NAMES[target]
-            if len(arguments) != 1 or arguments[0] not in ("float", "int", "bool"):
+            if len(arguments) != 1 or arguments[0] not in SCALAR_TYPES:
                 raise self.error(node.lineno, f"{name}({', '.join(arguments)}): converts one scalar")
+            cast = _CASTS.get((result, arguments[0]))
+            if cast is not None:
+                self.types.casts[position(node)] = cast
             return result
         if shading_types.is_struct(target):
             return self.construct_struct(target, node, arguments)
@@ -752,9 +826,8 @@ class _Checker:
                 and target.__code__.co_filename == self.function.__code__.co_filename):
             instance = self.program.instance(target, arguments, self, node.lineno)
             self.types.calls[id(node)] = instance
-            for index, (given, (_, declared)) in enumerate(zip(arguments, instance.parameters)):
-                if given != declared:
-                    self.convert(node.args[index])
+            for argument, given, (_, declared) in zip(node.args, arguments, instance.parameters):
+                self.coerce(argument, given, declared)
             return instance.returns
         if isinstance(target, python_types.FunctionType):
             raise self.error(node.lineno, f"{name} is defined in another file ({target.__code__.co_filename}): "
@@ -786,9 +859,7 @@ class _Checker:
             raise self.error(node.lineno, f"{cls.glsl_name}(...) takes {len(members)} values "
                                           f"({', '.join(name for name, _ in members)}), given {len(arguments)}")
         for argument, given, (name, wanted) in zip(node.args, arguments, members):
-            if given == "int" and wanted == "float":
-                self.convert(argument)
-            elif given != wanted:
+            if not self.coerce(argument, given, wanted):
                 raise self.error(node.lineno, f"{cls.glsl_name}(...): {name} is {wanted}, given {given}")
         return self.register_struct(cls, node.lineno)
 
@@ -808,45 +879,53 @@ class _Checker:
             raise self.error(node.lineno, f"{array_type!r}(...) takes {length} values, given {len(node.args)}")
         for argument in node.args:
             got = self.expression(argument)
-            if got == "int" and element == "float":
-                self.convert(argument)
-            elif got != element:
+            if not self.coerce(argument, got, element):
                 raise self.error(node.lineno, f"{array_type!r}(...): a value is {got}, not {element}")
         self.types.arrays.add(position(node))
         self.register_annotation(array_type, node.lineno)
         return array_type.glsl_name
 
+    two_results_call = None
+
     def call_builtin(self, builtin, node, arguments):
-        found = builtin.result(arguments)
+        if builtin.name == "modf" and node is not self.two_results_call:
+            raise self.error(node.lineno, "modf gives two values: write fraction, whole = modf(x)")
+        found = builtin.result(arguments, {i for i, a in enumerate(node.args) if _is_literal(a)})
         if found is None:
             raise self.error(node.lineno, f"{builtin.name}({', '.join(arguments)}): no such built-in; it takes "
                                           f"{builtin.describe_signatures()}")
         result, converted = found
-        for i in converted:
-            self.convert(node.args[i])
+        for i, to in converted.items():
+            self.coerce(node.args[i], arguments[i], to)
         return result
 
     def construct(self, type_name, node, arguments):
-        if type_name == "bool":
-            if len(arguments) != 1 or arguments[0] not in ("float", "int", "bool"):
-                raise self.error(node.lineno, f"bool({', '.join(arguments)}): converts one scalar")
-            return "bool"
         kinds = []
         for argument in arguments:
-            if argument in ("float", "int", "bool"):
+            if argument in SCALAR_TYPES:
                 kinds.append(("s", 1))
-            elif argument in VECTOR_TYPES + BOOL_VECTOR_TYPES:
-                kinds.append(("v", int(argument[-1])))
-            else:
+            elif argument in VECTOR_TYPES:
+                kinds.append(("v", vector_size(argument)))
+            elif argument in MATRIX_TYPES:
                 kinds.append(("m", int(argument[-1]) ** 2))
-        if any(a in MATRIX_TYPES for a in arguments) and type_name in BOOL_VECTOR_TYPES:
-            raise self.error(node.lineno, f"{type_name}({', '.join(arguments)}): a bvec is built from scalars and vectors")
+            else:
+                raise self.error(node.lineno, f"{type_name}({', '.join(arguments)}): a {argument} cannot build a "
+                                              f"{type_name}")
+        if any(a in MATRIX_TYPES for a in arguments) and type_name not in (*FLOAT_TYPES, *MATRIX_TYPES):
+            raise self.error(node.lineno, f"{type_name}({', '.join(arguments)}): an integer or bool vector is built "
+                                          "from scalars and vectors")
         is_matrix = type_name in MATRIX_TYPES
         try:
             shading_types._ctor_plan(type_name, int(type_name[-1]), is_matrix, kinds)
         except TypeError as error:
             raise self.error(node.lineno, str(error)) from None
         return type_name
+
+
+# int(x) and uint(x) as GLSL converts (result, argument type) -> the shading/integer.py function; int(int), int(bool)
+# and the float() and bool() conversions need none. uint(uint) too names one, so that no call of `uint` is left.
+_CASTS = {("int", "float"): "int_of_float", ("int", "uint"): "int_wrap", ("uint", "float"): "uint_of_float",
+          ("uint", "int"): "uint_wrap", ("uint", "uint"): "uint_wrap", ("uint", "bool"): "uint_wrap"}
 
 
 def _constant_int(node):

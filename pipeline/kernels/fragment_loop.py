@@ -21,6 +21,7 @@ stops after it (setup: plane equations only; raster: coverage, interpolation and
 shading, the depth test; fragment: the shader, without writes). The drawing variant has no such code.
 """
 from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
+from ..shading.types import component_type
 from .interface import check_template, component_name, user_name
 from .vertex_loop import uniform_loads
 
@@ -38,6 +39,7 @@ def run_fragment_stage({parameters}):
 def run_fragment_part(part_index, {parameters}):
     """One thread's share of run_fragment_stage (a function of its own: Numba's parallel compilation
     then has only the small loop above to transform)."""
+    fp_state = flush_denormals()  # as llvmpipe's rasterizer threads run (kernels/denormals.py)
 {uniform_loads}
     height, width = color.shape[0], color.shape[1]
     half = np.float32(0.5)
@@ -119,6 +121,7 @@ def run_fragment_part(part_index, {parameters}):
                         w = one / inverse_w
 {interpolate}
 {shading}
+    restore_fp_state(fp_state)
 ''')
 
 
@@ -219,8 +222,10 @@ def generate(program, interface, variant=DRAW):
             name = "front_facing"
         else:
             components = [component_name("value", offsets[v.name] + c) for c in range(v.size)]
-            value = components[0] if v.type == "float" else f"floatBitsToInt({components[0]})" if v.type == "int" \
-                else f"{v.type}({', '.join(components)})"           # a flat int comes as its bits, copied
+            if component_type(v.type) != "float":                  # a flat int or uint comes as its bits, copied
+                components = [f"floatBitsToInt({c})" for c in components]
+            value = components[0] if v.type in ("float", "int") else f"uint_wrap({components[0]})" \
+                if v.type == "uint" else f"{v.type}({', '.join(components)})"
             inputs.append(f"                        {name} = {value}")
         arguments.append(name)
     arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]

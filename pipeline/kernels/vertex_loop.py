@@ -3,12 +3,13 @@ batch, reading attributes from flat float32/int32 arrays and writing clip positi
 (S, K) as flat float32 arrays, with each vertex's outcode (geometry.clipping.outcode) and window coordinates
 (geometry.viewport.window_of_shaded_vertex), as llvmpipe's draw JIT does. Generated source; its parameters
 are declared in kernels.interface."""
-from ..shading.types import array_parts, size_with_structs
+from ..shading.types import array_parts, component_type, size_with_structs, vector_size
 from .interface import check_template, user_name
 
 LOOP = check_template('''
 @kernel
 def run_vertex_shader({parameters}):
+    fp_state = flush_denormals()  # as llvmpipe draws (kernels/denormals.py)
 {uniform_loads}
     width = {varying_width}
     outside = 0
@@ -23,6 +24,7 @@ def run_vertex_shader({parameters}):
         out_codes[s] = code
         outside |= code
         window_of_shaded_vertex(out_window, s, p.x, p.y, p.z, p.w, scale, translate)
+    restore_fp_state(fp_state)
     return outside != 0
 ''')
 
@@ -49,8 +51,12 @@ def _load(type_name, array, index, structs, bits):
             loads.append(_load(member_type, array, f"{index} + {offset}", structs, bits))
             offset += size_with_structs(member_type, sizes)
         return f"{name}({', '.join(loads)})"
-    if type_name in ("int", "bool") and bits:
-        return f"load_int_bits({array}, {index})" + (" != 0" if type_name == "bool" else "")
+    component = component_type(type_name)
+    if component in ("int", "uint", "bool") and bits:         # a struct's int, uint and bool members: float32 bits
+        words = [f"load_int_bits({array}, {index} + {k})" for k in range(vector_size(type_name))]
+        if type_name in ("int", "bool", "uint"):
+            return {"int": words[0], "bool": f"{words[0]} != 0", "uint": f"uint_wrap({words[0]})"}[type_name]
+        return f"{type_name}({', '.join(words)})"
     return f"load_{type_name}({array}, {index})" if type_name != "bool" else f"{array}[{index}] != 0"
 
 
@@ -83,9 +89,15 @@ def generate(program, interface):
             arguments.append(v.name)  # gl_VertexID, gl_InstanceID: the loop's own variables
     arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
     results = ["p"] + [user_name("varying", i) for i in range(len(program.varyings))]
-    stores = [f"        store_{'int_bits' if v.type == 'int' else v.type}(out_varyings, s * width + {offset}, "
-              f"{user_name('varying', i)})"
-              for i, (v, offset) in enumerate(zip(program.varyings, program.varying_offsets.values()))]
+    stores = []
+    for i, (v, offset) in enumerate(zip(program.varyings, program.varying_offsets.values())):
+        value = user_name("varying", i)
+        if component_type(v.type) == "float":
+            stores.append(f"        store_{v.type}(out_varyings, s * width + {offset}, {value})")
+        else:                          # a flat int or uint varying: each component's bits in a float32 column
+            components = [value] if v.size == 1 else [f"{value}.{c}" for c in "xyzw"[:v.size]]
+            stores += [f"        store_int_bits(out_varyings, s * width + {offset + k}, {c})"
+                       for k, c in enumerate(components)]
     return LOOP.format(parameters=interface.parameter_list, uniform_loads=uniform_loads(program, shader, "    "),
                        varying_width=program.varying_width, attribute_loads="\n".join(loads) or "        pass",
                        results=", ".join(results) if len(results) > 1 else "p",

@@ -9,8 +9,8 @@ from numba.core import types
 from numba.core.errors import TypingError
 from numba.extending import overload
 
-from .numba_types import MatType, VecType, _is_num, _tname
-from .types import _VECS, _Mat, _Vec, _f32, _is_scalar, _pyname
+from .numba_types import IntVecType, MatType, VecType, _is_num, _tname
+from .types import _VECS, _IntVec, _Mat, _Vec, _f32, _is_scalar, _pyname
 
 _COMP = "xyzw"
 
@@ -39,12 +39,39 @@ def _is_int(x):
     return isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_))
 
 
+def _integer_map(integer, args):
+    """The int version of a built-in on ints, ivecs or uvecs (with scalars broadcast), in Python."""
+    vector = next((a for a in args if isinstance(a, _IntVec)), None)
+    if vector is None:
+        return integer(*args)
+    columns = [a._c if isinstance(a, _IntVec) else (a,) * vector.size for a in args]
+    return vector._make(integer(*xs) for xs in zip(*columns))
+
+
+def _on_integers(integer, args):
+    return integer is not None and all(_is_int(a) or isinstance(a, _IntVec) for a in args)
+
+
+def _integer_impl(integer, argtys):
+    """The Numba implementation of a built-in's int version over ints and integer vectors."""
+    params = [f"a{k}" for k in range(len(argtys))]
+    vector = next((t for t in argtys if isinstance(t, IntVecType)), None)
+    if vector is None:
+        body = f"INTEGER({', '.join(params)})"
+    else:
+        parts = [f"INTEGER({', '.join(f'{p}.{c}' if isinstance(t, IntVecType) else p for p, t in zip(params, argtys))})"
+                 for c in _COMP[:vector.n]]
+        body = f"VECTOR({', '.join(parts)})"
+    namespace = {"INTEGER": integer, "VECTOR": vector.pycls if vector is not None else None}
+    exec(f"def impl({', '.join(params)}):\n    return {body}\n", namespace)
+    return namespace["impl"]
+
+
 def _gen_cw_impl(jf, argtys, name, integer=None):
     """Generate a Numba impl applying scalar njit function *jf* componentwise (or `integer`, the int
-    version, when every argument is an int)."""
-    if integer is not None and all(isinstance(t, types.Integer) for t in argtys):
-        return {1: lambda a0: integer(a0), 2: lambda a0, a1: integer(a0, a1),
-                3: lambda a0, a1, a2: integer(a0, a1, a2)}[len(argtys)]
+    version, when every argument is an int, an ivec or a uvec)."""
+    if integer is not None and all(isinstance(t, (types.Integer, IntVecType)) for t in argtys):
+        return _integer_impl(integer, argtys)
     ns = {t.n for t in argtys if isinstance(t, VecType)}
     if any(isinstance(t, MatType) for t in argtys):
         raise TypingError(f"{name}({', '.join(map(_tname, argtys))}): matrix not supported")
@@ -95,13 +122,10 @@ def _componentwise(name, sfunc, nargs, jfunc=None, integer=None):
     (GLSL's abs, sign, min, max and clamp have one), used when every argument is an int."""
     jf = jfunc if jfunc is not None else _dual(sfunc)
 
-    def on_ints(args):
-        return integer is not None and all(_is_int(a) for a in args)
-
     if nargs == 1:
         def pyfn(x):
-            if on_ints((x,)):
-                return integer(x)
+            if _on_integers(integer, (x,)):
+                return _integer_map(integer, (x,))
             if isinstance(x, _Vec):
                 return x._make(sfunc(c) for c in x._c)
             if isinstance(x, _Mat):
@@ -113,14 +137,15 @@ def _componentwise(name, sfunc, nargs, jfunc=None, integer=None):
             return _gen_cw_impl(jf, (a0,), name, integer)
     elif nargs == 2:
         def pyfn(x, y):
-            return integer(x, y) if on_ints((x, y)) else _py_map(sfunc, (x, y), name)
+            return _integer_map(integer, (x, y)) if _on_integers(integer, (x, y)) else _py_map(sfunc, (x, y), name)
 
         @overload(pyfn)
         def _ov(a0, a1):
             return _gen_cw_impl(jf, (a0, a1), name, integer)
     else:
         def pyfn(x, y, z):
-            return integer(x, y, z) if on_ints((x, y, z)) else _py_map(sfunc, (x, y, z), name)
+            return _integer_map(integer, (x, y, z)) if _on_integers(integer, (x, y, z)) else \
+                _py_map(sfunc, (x, y, z), name)
 
         @overload(pyfn)
         def _ov(a0, a1, a2):

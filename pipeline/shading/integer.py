@@ -4,6 +4,9 @@ int `a // b` into int_divide(a, b), `a % b` into int_remainder(a, b), `a << n` a
 shift_left and shift_right, and wraps `+`, `-` and `*` with int_wrap, in both modes. `&`, `|`, `^` and `~`
 need nothing: on values that fit 32 bits they give the same bits.
 
+A uint is the same 64-bit integer holding 0 to 2**32 - 1, so comparisons need nothing either; its operators
+are the uint_ functions. ivecN and uvecN (shading/types.py) apply the same functions to each component.
+
 Measured on llvmpipe (Mesa 22.3.6, notes/llvmpipe-corrections.md): `/` truncates toward zero and gives 0
 for a divisor of 0 (lp_bld_nir.c do_int_divide); `%` is an unsigned remainder of the two 32-bit patterns
 (Mesa lowers GLSL's `%`, undefined for negative operands, to nir_op_umod), so -7 % 3 is 0, and x % 0 is -1."""
@@ -12,7 +15,9 @@ from llvmlite import ir
 from numba.core import types
 from numba.extending import intrinsic, overload, register_jitable
 
-__all__ = ["int_divide", "int_remainder", "int_wrap", "shift_left", "shift_right"]   # what the compiler binds
+# what the compiler binds: GLSL's meaning of the int and uint operators and conversions
+__all__ = ["int_divide", "int_remainder", "int_wrap", "shift_left", "shift_right", "uint_divide", "uint_remainder",
+           "uint_wrap", "uint_shift_left", "uint_shift_right", "int_of_float", "uint_of_float"]
 
 _WORD = np.int64(1 << 32)
 _SIGN = np.int64(1 << 31)
@@ -40,6 +45,57 @@ def int_remainder(a, b):
     if b == 0:
         return np.int64(-1)
     return _int32((a % _WORD) % (b % _WORD))
+
+
+@register_jitable
+def uint_divide(a, b):
+    """GLSL's uint `a / b`: a zero divisor gives 0xffffffff (lp_bld_nir.c do_int_divide, unsigned)."""
+    a, b = np.int64(a), np.int64(b)
+    return np.int64(0xFFFFFFFF) if b == 0 else a // b
+
+
+@register_jitable
+def uint_remainder(a, b):
+    """GLSL's uint `a % b`: a zero divisor gives 0xffffffff (do_int_mod)."""
+    a, b = np.int64(a), np.int64(b)
+    return np.int64(0xFFFFFFFF) if b == 0 else a % b
+
+
+@register_jitable
+def uint_wrap(x):
+    """A uint +, -, *, unary - or ~ wrapped to 32 bits; also uint(int), which keeps the bits."""
+    return np.int64(x) & np.int64(0xFFFFFFFF)
+
+
+@register_jitable
+def uint_shift_left(a, count):
+    return (np.int64(a) << (np.int64(count) & 31)) & np.int64(0xFFFFFFFF)
+
+
+@register_jitable
+def uint_shift_right(a, count):
+    """A uint's `>>` is logical (NIR's ushr)."""
+    return np.int64(a) >> (np.int64(count) & 31)
+
+
+@register_jitable
+def int_of_float(x):
+    """int(x) of a float: truncated; NaN and values outside the int range give INT_MIN, as x86's cvttps2dq
+    does (measured on llvmpipe, which converts with fptosi)."""
+    x = np.float32(x)
+    if x >= np.float32(-2147483648.0) and x < np.float32(2147483648.0):
+        return np.int64(x)
+    return np.int64(-2147483648)
+
+
+@register_jitable
+def uint_of_float(x):
+    """uint(x) of a float: truncated; NaN and values outside 0 to 2**32 - 1 after truncation give 0xffffffff,
+    as AVX-512's vcvttps2udq does (measured on llvmpipe on an AVX-512 host; GLSL leaves them undefined)."""
+    x = np.float32(x)
+    if x > np.float32(-1.0) and x < np.float32(4294967296.0):
+        return np.int64(x)
+    return np.int64(0xFFFFFFFF)
 
 
 @register_jitable

@@ -1,5 +1,5 @@
-"""The dialect's value types in Numba nopython mode: vec2-4 / mat2-4 are structs of float32 (kept
-in registers); typing, data models, boxing, constructors, swizzles, indexing and operators are
+"""The dialect's value types in Numba nopython mode: vec2-4 / mat2-4 are structs of float32, ivec2-4 /
+uvec2-4 of int64 (holding 32-bit values, as a scalar int does), bvec2-4 of booleans (all kept in registers); typing, data models, boxing, constructors, swizzles, indexing and operators are
 lowered straight to LLVM IR in the same operation order as the Python classes of
 pipeline.shading.types (so the two modes agree bit for bit)."""
 import operator
@@ -13,7 +13,9 @@ from numba.core.typing.templates import (AbstractTemplate, AttributeTemplate, in
 from numba.extending import NativeValue, box, models, register_model, typeof_impl, unbox
 
 from ..kernels import jit  # noqa: F401  (before anything compiles: process-unique function names)
-from .types import _BVECS, _MATS, _VECS, _Value, _ctor_plan, _swizzle, mat2, mat3, mat4, vec2, vec3, vec4
+from . import integer
+from .types import (_BVECS, _IVECS, _MATS, _UVECS, _VECS, _SIGNED_OPERATORS, _UNSIGNED_OPERATORS, _Value, _ctor_plan,
+                    _swizzle, mat2, mat3, mat4, uint, vec2, vec3, vec4)
 
 # ---------------------------------------------------------------------------
 # Numba types
@@ -45,6 +47,23 @@ class BVecType(types.Type):
         super().__init__(name=f"bvec{n}")
 
 
+class IntVecType(types.Type):
+    """ivecN (signed) and uvecN (unsigned): N int64 components holding 32-bit values."""
+    def __init__(self, n, signed):
+        self.n = n
+        self.size = n
+        self.signed = signed
+        self.component = "int" if signed else "uint"
+        self.pycls = (_IVECS if signed else _UVECS)[n]
+        super().__init__(name=f"{'i' if signed else 'u'}vec{n}")
+
+
+@register_model(IntVecType)
+class _IntStruct(models.StructModel):
+    def __init__(self, dmm, fe_type):
+        super().__init__(dmm, fe_type, [(f"c{i}", types.int64) for i in range(fe_type.size)])
+
+
 @register_model(BVecType)
 class _BoolStruct(models.StructModel):
     def __init__(self, dmm, fe_type):
@@ -63,10 +82,14 @@ register_model(MatType)(_F32Struct)
 VEC_T = {n: VecType(n) for n in (2, 3, 4)}
 MAT_T = {n: MatType(n) for n in (2, 3, 4)}
 BVEC_T = {n: BVecType(n) for n in (2, 3, 4)}
+IVEC_T = {n: IntVecType(n, True) for n in (2, 3, 4)}
+UVEC_T = {n: IntVecType(n, False) for n in (2, 3, 4)}
 for _n in (2, 3, 4):
     _VECS[_n]._nbtype = VEC_T[_n]
     _MATS[_n]._nbtype = MAT_T[_n]
     _BVECS[_n]._nbtype = BVEC_T[_n]
+    _IVECS[_n]._nbtype = IVEC_T[_n]
+    _UVECS[_n]._nbtype = UVEC_T[_n]
 
 
 @typeof_impl.register(_Value)
@@ -83,7 +106,7 @@ def _is_num(t):
 
 
 def _tname(t):
-    if isinstance(t, (VecType, MatType, BVecType)):
+    if isinstance(t, (VecType, MatType, BVecType, IntVecType)):
         return t.name
     if isinstance(t, types.Float):
         return "float" if t == types.float32 else str(t)
@@ -92,10 +115,10 @@ def _tname(t):
 
 # --- boxing / unboxing (so tests and uniforms can pass values in and out) ---
 
-def _make_unbox(nbt):
+def _make_unbox(nbt, component=types.float32):
     @unbox(type(nbt))
     def _unbox(typ, obj, c):
-        tupty = types.UniTuple(types.float32, typ.size)
+        tupty = types.UniTuple(component, typ.size)
         tobj = c.pyapi.object_getattr_string(obj, "_c")
         native = c.unbox(tupty, tobj)
         c.pyapi.decref(tobj)
@@ -106,7 +129,7 @@ def _make_unbox(nbt):
 
     @box(type(nbt))
     def _box(typ, val, c):
-        tupty = types.UniTuple(types.float32, typ.size)
+        tupty = types.UniTuple(component, typ.size)
         tup = c.context.make_tuple(c.builder, tupty,
                                    [c.builder.extract_value(val, i) for i in range(typ.size)])
         tobj = c.box(tupty, tup)
@@ -119,6 +142,7 @@ def _make_unbox(nbt):
 
 _make_unbox(VEC_T[2])
 _make_unbox(MAT_T[2])
+_make_unbox(IVEC_T[2], types.int64)
 
 # ---------------------------------------------------------------------------
 # Numba lowering helpers
@@ -133,11 +157,23 @@ def _pack(context, builder, ty, comps):
 
 
 def _comps(context, builder, ty, val):
+    """The float32 components of a constructor argument (GLSL 5.4.1 conversions)."""
     if _is_val(ty):
         return [builder.extract_value(val, i) for i in range(ty.size)]
     if isinstance(ty, BVecType):                      # true -> 1.0, false -> 0.0
         return [builder.uitofp(builder.extract_value(val, i), _FLT) for i in range(ty.size)]
+    if isinstance(ty, IntVecType):                    # the held value: signed for both (uvec's are >= 0)
+        return [builder.sitofp(builder.extract_value(val, i), _FLT) for i in range(ty.size)]
     return [context.cast(builder, val, ty, types.float32)]
+
+
+def _scalars(builder, ty, val):
+    """(Numba type, LLVM value) of each component of a constructor argument."""
+    if isinstance(ty, (VecType, MatType, BVecType, IntVecType)):
+        component = {VecType: types.float32, MatType: types.float32, BVecType: types.boolean,
+                     IntVecType: types.int64}[type(ty)]
+        return [(component, builder.extract_value(val, i)) for i in range(ty.size)]
+    return [(ty, val)]
 
 
 _FLT = ir.FloatType()
@@ -145,15 +181,17 @@ _FLT = ir.FloatType()
 
 @lower_constant(VecType)
 @lower_constant(MatType)
+@lower_constant(IntVecType)
 def _lower_constant(context, builder, ty, value):
     """A vector or matrix the shader reads from its module (`TINT = vec3(0.9, 0.6, 0.3)`): a constant."""
-    return _pack(context, builder, ty, [context.get_constant(types.float32, c) for c in value._c])
+    component = types.int64 if isinstance(ty, IntVecType) else types.float32
+    return _pack(context, builder, ty, [context.get_constant(component, c) for c in value._c])
 
 # --- constructors ---
 
 
 def _nbdesc(t):
-    if isinstance(t, (VecType, BVecType)):
+    if isinstance(t, (VecType, BVecType, IntVecType)):
         return ("v", t.n)
     if isinstance(t, MatType):
         return ("m", t.size)
@@ -224,7 +262,11 @@ for _cls in (mat2, mat3, mat4):
 
 
 def _register_swizzles(vector_type, component_type, family):
-    """v.x / v.zyx on a vector type: a component, or a vector of the same family (vec or bvec)."""
+    """v.x / v.zyx on a vector type: a component, or a vector of the same family (`family`, or the family
+    `family(type)` gives)."""
+    def family_of(typ):
+        return family(typ) if callable(family) else family
+
     class _Swizzles(AttributeTemplate):
         key = vector_type
 
@@ -232,7 +274,7 @@ def _register_swizzles(vector_type, component_type, family):
             idx = _swizzle(attr, typ.n)
             if idx is None:
                 return None
-            return component_type if len(idx) == 1 else family[len(idx)]
+            return component_type if len(idx) == 1 else family_of(typ)[len(idx)]
 
     infer_getattr(_Swizzles)
 
@@ -241,7 +283,7 @@ def _register_swizzles(vector_type, component_type, family):
         idx = _swizzle(attr, typ.n)
         if len(idx) == 1:
             return builder.extract_value(val, idx[0])
-        return _pack(context, builder, family[len(idx)], [builder.extract_value(val, i) for i in idx])
+        return _pack(context, builder, family_of(typ)[len(idx)], [builder.extract_value(val, i) for i in idx])
 
 
 _register_swizzles(VecType, types.float32, VEC_T)
@@ -257,11 +299,12 @@ class _GetItem(AbstractTemplate):
         if len(args) != 2:
             return None
         a, i = args
-        if not (_is_val(a) or isinstance(a, BVecType)):
+        if not (_is_val(a) or isinstance(a, (BVecType, IntVecType))):
             return None
         if not isinstance(i, types.Integer):
             raise TypingError(f"{a.name}[{i}]: index must be an integer")
-        rt = types.boolean if isinstance(a, BVecType) else types.float32 if isinstance(a, VecType) else VEC_T[a.n]
+        rt = types.boolean if isinstance(a, BVecType) else types.float32 if isinstance(a, VecType) else \
+            types.int64 if isinstance(a, IntVecType) else VEC_T[a.n]
         return signature(rt, a, i)
 
 
@@ -456,6 +499,9 @@ def _truth(context, builder, ty, value):
     """The i1 truth values of a constructor argument: bools as they are, numbers != 0 (NaN is true)."""
     if isinstance(ty, BVecType):
         return [builder.extract_value(value, i) for i in range(ty.n)]
+    if isinstance(ty, IntVecType):
+        return [builder.icmp_unsigned("!=", builder.extract_value(value, i), ir.Constant(ir.IntType(64), 0))
+                for i in range(ty.n)]
     if isinstance(ty, VecType):
         return [builder.fcmp_unordered("!=", builder.extract_value(value, i), ir.Constant(_FLT, 0.0))
                 for i in range(ty.n)]
@@ -516,3 +562,143 @@ def _box_bvec(typ, val, c):
     c.pyapi.decref(components)
     c.pyapi.decref(cls)
     return result
+
+
+# --- ivec2-4 and uvec2-4: constructors, swizzles, indexing, GLSL's integer operators ---
+
+def _convert(context, builder, source_type, value, component):
+    """One component converted to int or uint (GLSL 5.4.1), by the functions the Python classes use."""
+    if isinstance(source_type, types.Boolean):
+        return builder.zext(value, ir.IntType(64))
+    if isinstance(source_type, types.Float):
+        function = integer.int_of_float if component == "int" else integer.uint_of_float
+        return context.compile_internal(builder, function, signature(types.int64, types.float32),
+                                        [context.cast(builder, value, source_type, types.float32)])
+    function = integer.int_wrap if component == "int" else integer.uint_wrap
+    return context.compile_internal(builder, function, signature(types.int64, types.int64),
+                                    [context.cast(builder, value, source_type, types.int64)])
+
+
+class _UintConversion(AbstractTemplate):
+    """uint(x) of a scalar: a 64-bit int holding the uint (the shader compiler calls the same functions)."""
+    key = uint
+
+    def generic(self, args, kws):
+        if len(args) == 1 and not kws and isinstance(args[0], (types.Number, types.Boolean)):
+            return signature(types.int64, args[0])
+
+
+infer_global(uint, types.Function(_UintConversion))
+
+
+@lower_builtin(uint, types.Any)
+def _lower_uint(context, builder, sig, args):
+    return _convert(context, builder, sig.args[0], args[0], "uint")
+
+
+def _make_int_vector_constructor(rt):
+    _type_constructor(rt.pycls, rt.n, False, rt)
+
+    @lower_builtin(rt.pycls, types.VarArg(types.Any))
+    def _lower(context, builder, sig, args):
+        scalars = [pair for t, a in zip(sig.args, args) for pair in _scalars(builder, t, a)]
+        components = [_convert(context, builder, t, v, rt.component) for t, v in scalars[:rt.n]]
+        return _pack(context, builder, rt, components * rt.n if len(components) == 1 else components)
+
+
+for _n in (2, 3, 4):
+    _make_int_vector_constructor(IVEC_T[_n])
+    _make_int_vector_constructor(UVEC_T[_n])
+
+_register_swizzles(IntVecType, types.int64, lambda t: IVEC_T if t.signed else UVEC_T)
+
+
+@lower_builtin(operator.getitem, IntVecType, types.Integer)
+def _lower_int_vector_getitem(context, builder, sig, args):
+    vector_type, index_type = sig.args
+    elements = [builder.extract_value(args[0], k) for k in range(vector_type.n)]
+    if isinstance(args[1], ir.Constant):
+        return elements[args[1].constant]
+    return _dyn_index(context, builder, elements, ir.IntType(64), args[1], index_type)
+
+
+_INTEGER_OPERATORS = {operator.add: "+", operator.sub: "-", operator.mul: "*", operator.floordiv: "//",
+                      operator.mod: "%", operator.lshift: "<<", operator.rshift: ">>", operator.and_: "&",
+                      operator.or_: "|", operator.xor: "^", operator.iadd: "+", operator.isub: "-",
+                      operator.imul: "*", operator.ifloordiv: "//", operator.imod: "%", operator.ilshift: "<<",
+                      operator.irshift: ">>", operator.iand: "&", operator.ior: "|", operator.ixor: "^"}
+
+
+def _int_vector_result(symbol, a, b):
+    """The type of `a symbol b` with an integer vector operand, None if neither is one; raises on misuse."""
+    if not (isinstance(a, IntVecType) or isinstance(b, IntVecType)):
+        return None
+    if isinstance(a, IntVecType) and isinstance(b, IntVecType):
+        if a.n == b.n and (a == b or symbol in ("<<", ">>")):
+            return a
+    elif isinstance(a, IntVecType) and isinstance(b, types.Integer):
+        return a
+    elif isinstance(b, IntVecType) and isinstance(a, types.Integer):
+        return b
+    raise TypingError(f"{_tname(a)} {symbol} {_tname(b)}: not defined")
+
+
+def _make_int_vector_operator(op, symbol):
+    class Template(AbstractTemplate):
+        key = op
+
+        def generic(self, args, kws):
+            if len(args) == 2 and not kws:
+                result = _int_vector_result(symbol, *args)
+                if result is not None:
+                    return signature(result, *args)
+
+    infer_global(op)(Template)
+
+    def lower(context, builder, sig, args):
+        result = sig.return_type
+        function = (_SIGNED_OPERATORS if result.signed else _UNSIGNED_OPERATORS)[symbol]
+        operands = []
+        for t, a in zip(sig.args, args):
+            operands.append([builder.extract_value(a, i) for i in range(t.n)] if isinstance(t, IntVecType)
+                            else [context.cast(builder, a, t, types.int64)] * result.n)
+        scalar = signature(types.int64, types.int64, types.int64)
+        return _pack(context, builder, result, [context.compile_internal(builder, function, scalar, [x, y])
+                                                for x, y in zip(*operands)])
+
+    for pair in ((IntVecType, IntVecType), (IntVecType, types.Integer), (types.Integer, IntVecType)):
+        lower_builtin(op, *pair)(lower)
+
+
+for _op, _symbol in _INTEGER_OPERATORS.items():
+    _make_int_vector_operator(_op, _symbol)
+
+
+def _make_int_vector_unary(op):
+    class Template(AbstractTemplate):
+        key = op
+
+        def generic(self, args, kws):
+            if len(args) == 1 and isinstance(args[0], IntVecType):
+                return signature(args[0], args[0])
+
+    infer_global(op)(Template)
+
+    @lower_builtin(op, IntVecType)
+    def lower(context, builder, sig, args):
+        t = sig.args[0]
+        components = [builder.extract_value(args[0], i) for i in range(t.n)]
+        if op is operator.pos:
+            return args[0]
+        if op is operator.invert:
+            mask = ir.Constant(ir.IntType(64), -1 if t.signed else 0xFFFFFFFF)
+            return _pack(context, builder, t, [builder.xor(c, mask) for c in components])
+        subtract = (_SIGNED_OPERATORS if t.signed else _UNSIGNED_OPERATORS)["-"]
+        scalar = signature(types.int64, types.int64, types.int64)
+        zero = ir.Constant(ir.IntType(64), 0)
+        return _pack(context, builder, t, [context.compile_internal(builder, subtract, scalar, [zero, c])
+                                           for c in components])
+
+
+for _op in (operator.neg, operator.pos, operator.invert):
+    _make_int_vector_unary(_op)

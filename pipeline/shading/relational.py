@@ -1,5 +1,5 @@
 """The vector relational built-ins (GLSL 3.30 section 8.6): lessThan, lessThanEqual, greaterThan,
-greaterThanEqual, equal, notEqual compare two vectors component by component into a bvec; any, all and
+greaterThanEqual, equal, notEqual compare two vectors (vec, ivec or uvec) component by component into a bvec; any, all and
 not_ (GLSL's `not`, a Python keyword) read or invert one; isnan and isinf of a vector give one, and
 mix(x, y, bvec) selects by one. The compares are llvmpipe's: ordered (false when
 either is NaN), except notEqual, which is unordered (true for NaN). Each is a plain-Python function
@@ -12,8 +12,8 @@ from numba.extending import overload
 
 from . import integer, scalar
 from .componentwise import _dual
-from .numba_types import BVecType, VecType, _tname
-from .types import _BVec, _Vec, _pyname, bvec2, bvec3, bvec4, vec2, vec3, vec4
+from .numba_types import BVecType, IntVecType, VecType, _tname
+from .types import _BVec, _IntVec, _Vec, _pyname, bvec2, bvec3, bvec4, vec2, vec3, vec4
 
 _COMPARES = {"lessThan": operator.lt, "lessThanEqual": operator.le, "greaterThan": operator.gt,
              "greaterThanEqual": operator.ge, "equal": operator.eq, "notEqual": operator.ne}
@@ -39,14 +39,14 @@ def _make_compare(name):
     allows_bools = name in ("equal", "notEqual")
 
     def compare(a, b):
-        kinds = (_Vec, _BVec) if allows_bools else (_Vec,)
+        kinds = (_Vec, _IntVec, _BVec) if allows_bools else (_Vec, _IntVec)
         if not (isinstance(a, kinds) and isinstance(b, kinds) and type(a) is type(b)):
             raise TypeError(f"{name}({_pyname(a)}, {_pyname(b)}): expects two vectors of one type")
         return implementations[a.size](a, b)
 
     @overload(compare)
     def _overload(a, b):
-        kinds = (VecType, BVecType) if allows_bools else (VecType,)
+        kinds = (VecType, IntVecType, BVecType) if allows_bools else (VecType, IntVecType)
         if not (isinstance(a, kinds) and isinstance(b, kinds) and a == b):
             raise TypingError(f"{name}({_tname(a)}, {_tname(b)}): expects two vectors of one type")
         return implementations[a.n]

@@ -5,7 +5,7 @@ llvmpipe ports of pipeline.shading.llvmpipe_math."""
 from numba.core import types
 from numba.extending import overload, register_jitable
 
-from .componentwise import _componentwise
+from .componentwise import _componentwise, _dual
 from .integer import int_abs, int_clamp, int_max, int_min, int_sign
 from .llvmpipe_math import (_ceil, _fabs, _fdiv, _floor, _rint, _s_acos_nir, _s_asin_nir, _s_atan_nir, _s_atan2_nir,
                             _s_cos_lp, _s_exp2_lp, _s_exp_lp, _s_log2_lp, _s_log_lp, _s_pow_lp, _s_sin_lp,
@@ -133,3 +133,13 @@ def _ov_atan(y, x=None):
         def impl(y, x=None):
             return _atan2(y, x)
     return impl
+
+
+def modf(x):
+    """GLSL modf(x, out i) as `fraction, whole = modf(x)`: whole = trunc(x), fraction = x - whole (Mesa's
+    builtin_functions.cpp _modf)."""
+    whole = trunc(x)
+    return x - whole, whole
+
+
+_dual(modf)

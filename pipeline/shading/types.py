@@ -1,5 +1,6 @@
-"""The dialect's value types in plain Python (debug mode): vec2-4 and mat2-4 as small immutable
-``__slots__`` classes of numpy float32 components, with swizzles, constructors and operators that
+"""The dialect's value types in plain Python (debug mode): vec2-4, ivec2-4, uvec2-4, bvec2-4 and mat2-4 as
+small immutable ``__slots__`` classes (float32 components; ints as Python ints held in 32 bits, as
+shading/integer.py computes them), with swizzles, constructors and operators that
 round every step to float32 exactly as the compiled code does (pipeline.shading.numba_types makes
 the same classes Numba value types). Also the type facts the rest of the pipeline uses: TYPES,
 size() and is_integer()."""
@@ -7,6 +8,8 @@ import math
 import operator
 
 import numpy as np
+
+from . import integer
 
 float32 = np.float32
 _F32 = np.float32
@@ -142,7 +145,7 @@ def _descname(d):
 
 
 def _pydesc(a):
-    if isinstance(a, (_Vec, _BVec)):
+    if isinstance(a, (_Vec, _BVec, _IntVec)):
         return ("v", a.size)
     if isinstance(a, _Mat):
         return ("m", a.size)
@@ -163,15 +166,27 @@ def _resize_mat(src_c, k, n):
     return out
 
 
-def _flatten(args):
-    """The float32 components of constructor arguments, in order (GLSL 5.4.2)."""
+def _flatten(args, component="float"):
+    """The components of constructor arguments, in order, each converted to `component` (GLSL 5.4.1)."""
+    convert = _CONVERSIONS[component]
     comps = []
     for a in args:
-        if isinstance(a, _BVec):
-            comps.extend(_f32(c) for c in a._c)                # true -> 1.0, false -> 0.0
-        else:
-            comps.extend(a._c if isinstance(a, _Value) else (_f32(a),))
+        comps.extend(convert(c) for c in (a._c if isinstance(a, _Value) else (a,)))
     return comps
+
+
+def _is_float(x):
+    return isinstance(x, (float, np.floating))
+
+
+# one component converted to a scalar type (GLSL 5.4.1): bool -> 1 or 0; float -> int truncates; int <-> uint keeps
+# the bits; a number -> bool is != 0. The Numba constructors call the same functions (numba_types._convert).
+_CONVERSIONS = {
+    "float": _f32,
+    "int": lambda c: integer.int_of_float(c) if _is_float(c) else integer.int_wrap(int(c)),
+    "uint": lambda c: integer.uint_of_float(c) if _is_float(c) else integer.uint_wrap(int(c)),
+    "bool": bool,
+}
 
 
 class _Vec(_Value):
@@ -381,10 +396,7 @@ class _BVec(_Value):
         if plan == "broadcast":
             self._c = (bool(args[0]),) * n
             return
-        components = []
-        for a in args:
-            components.extend(bool(c) for c in a._c) if isinstance(a, _Value) else components.append(bool(a))
-        self._c = tuple(components[:n])
+        self._c = tuple(_flatten(args, "bool")[:n])
 
     __getattr__, __getitem__, __len__, __iter__ = (_Vec.__getattr__, _Vec.__getitem__, _Vec.__len__,
                                                    _Vec.__iter__)     # swizzles and components, as vecs have
@@ -411,19 +423,174 @@ class bvec4(_BVec, components=4):
     __slots__ = ()
 
 
+# GLSL's integer operators per component, as llvmpipe computes them (shading/integer.py); plain functions, which
+# the Numba operators compile too (numba_types)
+_BITWISE = {"&": lambda a, b: a & b, "|": lambda a, b: a | b, "^": lambda a, b: a ^ b}
+_SIGNED_OPERATORS = {"+": lambda a, b: integer.int_wrap(a + b), "-": lambda a, b: integer.int_wrap(a - b),
+                     "*": lambda a, b: integer.int_wrap(a * b), "//": integer.int_divide, "%": integer.int_remainder,
+                     "<<": integer.shift_left, ">>": integer.shift_right, **_BITWISE}
+_UNSIGNED_OPERATORS = {"+": lambda a, b: integer.uint_wrap(a + b), "-": lambda a, b: integer.uint_wrap(a - b),
+                       "*": lambda a, b: integer.uint_wrap(a * b), "//": integer.uint_divide,
+                       "%": integer.uint_remainder, "<<": integer.uint_shift_left, ">>": integer.uint_shift_right,
+                       **_BITWISE}
+
+
+class _IntVec(_Value):
+    """ivec2-4 and uvec2-4: vectors of 32-bit ints, signed or unsigned, with GLSL's integer operators
+    (wrapping + - *, llvmpipe's // and %, shifts, & | ^ ~) on two vectors of one type or a vector and a
+    scalar. The shift count may be of either signedness (GLSL 5.9)."""
+    __slots__ = ()
+    component = "int"
+
+    def __init__(self, *args):
+        n = self.size
+        plan = _ctor_plan(self.glsl_name, n, False, [_pydesc(a) for a in args])
+        components = _flatten(args, self.component)
+        self._c = tuple(components * n if plan == "broadcast" else components[:n])
+
+    __getattr__, __getitem__, __len__, __iter__ = (_Vec.__getattr__, _Vec.__getitem__, _Vec.__len__,
+                                                   _Vec.__iter__)
+
+    def __repr__(self):
+        return f"{self.glsl_name}({', '.join(str(int(c)) for c in self._c)})"
+
+    def __reduce__(self):
+        return (type(self), tuple(int(c) for c in self._c))
+
+    def _operands(self, other, symbol, reflected):
+        shift = symbol in ("<<", ">>")
+        if isinstance(other, _IntVec) and other.size == self.size and (type(other) is type(self) or shift):
+            theirs = other._c
+        elif isinstance(other, (int, np.integer)) and not isinstance(other, (bool, np.bool_)):
+            theirs = (int(other),) * self.size
+        else:
+            a, b = (_pyname(other), self.glsl_name) if reflected else (self.glsl_name, _pyname(other))
+            raise TypeError(f"{a} {symbol} {b}: not defined")
+        return (theirs, self._c) if reflected else (self._c, theirs)
+
+    def _operation(self, other, symbol, reflected=False):
+        left, right = self._operands(other, symbol, reflected)
+        result_type = type(other) if reflected and isinstance(other, _IntVec) else type(self)
+        function = (_UNSIGNED_OPERATORS if result_type.component == "uint" else _SIGNED_OPERATORS)[symbol]
+        return result_type._make(function(a, b) for a, b in zip(left, right))
+
+    def __add__(self, o): return self._operation(o, "+")
+    def __radd__(self, o): return self._operation(o, "+", True)
+    def __sub__(self, o): return self._operation(o, "-")
+    def __rsub__(self, o): return self._operation(o, "-", True)
+    def __mul__(self, o): return self._operation(o, "*")
+    def __rmul__(self, o): return self._operation(o, "*", True)
+    def __floordiv__(self, o): return self._operation(o, "//")
+    def __rfloordiv__(self, o): return self._operation(o, "//", True)
+    def __mod__(self, o): return self._operation(o, "%")
+    def __rmod__(self, o): return self._operation(o, "%", True)
+    def __lshift__(self, o): return self._operation(o, "<<")
+    def __rlshift__(self, o): return self._operation(o, "<<", True)
+    def __rshift__(self, o): return self._operation(o, ">>")
+    def __rrshift__(self, o): return self._operation(o, ">>", True)
+    def __and__(self, o): return self._operation(o, "&")
+    def __rand__(self, o): return self._operation(o, "&", True)
+    def __or__(self, o): return self._operation(o, "|")
+    def __ror__(self, o): return self._operation(o, "|", True)
+    def __xor__(self, o): return self._operation(o, "^")
+    def __rxor__(self, o): return self._operation(o, "^", True)
+
+    def __truediv__(self, o):
+        raise TypeError(f"{self.glsl_name} / {_pyname(o)}: Python and GLSL disagree on /; write // for GLSL's "
+                        "integer division")
+
+    __rtruediv__ = __truediv__
+
+    def __neg__(self):
+        return self._operation(0, "-", True)
+
+    def __invert__(self):
+        wrap = integer.uint_wrap if self.component == "uint" else int
+        return self._make(wrap(~c) for c in self._c)
+
+
+class ivec2(_IntVec, components=2):
+    __slots__ = ()
+
+
+class ivec3(_IntVec, components=3):
+    __slots__ = ()
+
+
+class ivec4(_IntVec, components=4):
+    __slots__ = ()
+
+
+class _UIntVec(_IntVec):
+    __slots__ = ()
+    component = "uint"
+
+
+class uvec2(_UIntVec, components=2):
+    __slots__ = ()
+
+
+class uvec3(_UIntVec, components=3):
+    __slots__ = ()
+
+
+class uvec4(_UIntVec, components=4):
+    __slots__ = ()
+
+
+class uint:
+    """GLSL's uint, a 32-bit unsigned int: the annotation of a uint attribute, uniform, varying or local, and
+    the conversion `uint(x)` (a float is truncated, an int keeps its bits). Its values are Python ints from 0
+    to 2**32 - 1; a literal next to a uint is one (`u + 1`; GLSL writes 1u)."""
+
+    def __new__(cls, value):
+        return _CONVERSIONS["uint"](value)
+
+
 _VECS = {2: vec2, 3: vec3, 4: vec4}
 _BVECS = {2: bvec2, 3: bvec3, 4: bvec4}
-_Vec._family, _BVec._family = _VECS, _BVECS
+_IVECS = {2: ivec2, 3: ivec3, 4: ivec4}
+_UVECS = {2: uvec2, 3: uvec3, 4: uvec4}
+_Vec._family, _BVec._family, _IntVec._family, _UIntVec._family = _VECS, _BVECS, _IVECS, _UVECS
 _MATS = {2: mat2, 3: mat3, 4: mat4}
 
 # ---------------------------------------------------------------------------
 # Type facts, declared once
 # ---------------------------------------------------------------------------
 # GLSL type name -> Python annotation (bool is a shader type too, but has no dialect class)
-TYPES = {"float": float32, "int": np.int32, "vec2": vec2, "vec3": vec3, "vec4": vec4,
-         "mat2": mat2, "mat3": mat3, "mat4": mat4}
-BOOL_VECTORS = {"bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4}    # values of shader code only, for now
-SCALAR_NAMES = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int"}  # annotation -> GLSL
+TYPES = {"float": float32, "int": np.int32, "uint": uint, "vec2": vec2, "vec3": vec3, "vec4": vec4,
+         "ivec2": ivec2, "ivec3": ivec3, "ivec4": ivec4, "uvec2": uvec2, "uvec3": uvec3, "uvec4": uvec4,
+         "bvec2": bvec2, "bvec3": bvec3, "bvec4": bvec4, "mat2": mat2, "mat3": mat3, "mat4": mat4}
+SCALAR_NAMES = {float: "float", int: "int", bool: "bool", np.float32: "float", np.int32: "int",
+                uint: "uint"}      # annotation -> GLSL
+
+# The scalar and vector types, by component: vecN are float, ivecN int, uvecN uint, bvecN bool (GLSL 4.1).
+SCALAR_TYPES = ("float", "int", "uint", "bool")
+_VECTOR_PREFIX = {"float": "vec", "int": "ivec", "uint": "uvec", "bool": "bvec"}
+VECTOR_TYPES = tuple(f"{prefix}{n}" for prefix in _VECTOR_PREFIX.values() for n in (2, 3, 4))
+INTEGER_TYPES = ("int", "uint", "ivec2", "ivec3", "ivec4", "uvec2", "uvec3", "uvec4")
+MATRIX_TYPES = ("mat2", "mat3", "mat4")
+
+
+def vector_type(component, n):
+    """The type of n components of a scalar type: ("int", 3) -> "ivec3"; n == 1 -> the scalar itself."""
+    return component if n == 1 else f"{_VECTOR_PREFIX[component]}{n}"
+
+
+def component_type(type_name):
+    """The scalar type of a scalar's, vector's or matrix's components, else None."""
+    if type_name in SCALAR_TYPES:
+        return type_name
+    if type_name in MATRIX_TYPES:
+        return "float"
+    if type_name in VECTOR_TYPES:
+        return next(c for c, prefix in _VECTOR_PREFIX.items() if type_name[:-1] == prefix)
+    return None
+
+
+def vector_size(type_name):
+    """1 for a scalar, N for a vecN, ivecN, uvecN or bvecN."""
+    return int(type_name[-1]) if type_name in VECTOR_TYPES else 1
 
 
 def type_name_of(annotation):
@@ -433,7 +600,7 @@ def type_name_of(annotation):
     if isinstance(annotation, type):
         if annotation in SCALAR_NAMES:
             return SCALAR_NAMES[annotation]
-        for name, cls in {**TYPES, **BOOL_VECTORS}.items():
+        for name, cls in TYPES.items():
             if annotation is cls:
                 return name
     return None
@@ -448,7 +615,7 @@ class ArrayType:
         element_name = type_name_of(element)
         if element_name is None:
             raise TypeError(f"array({element!r}, {length!r}): the element type must be a shader type (float, int, "
-                            "bool, vecN or matN)")
+                            "uint, bool, a vector or matN)")
         if not isinstance(length, (int, np.integer)) or isinstance(length, bool) or length < 1:
             raise TypeError(f"array({element_name}, {length!r}): the length must be an int of at least 1")
         self.element, self.length = element, int(length)
@@ -467,7 +634,8 @@ class ArrayType:
         if len(values) != self.length:
             raise TypeError(f"{self!r}() takes {self.length} values, given {len(values)}")
         element = self.element
-        return tuple(_f32(v) if element in (float, float32) else v for v in values)
+        convert = _CONVERSIONS.get(type_name_of(element))
+        return tuple(convert(v) if convert else v for v in values)
 
 
 def struct(cls):
@@ -542,13 +710,14 @@ def array_parts(type_name):
 
 
 def size(type_name):
-    """Components of a GLSL type: float, int and bool 1, vecN N, matN N*N, T[n] n times T's."""
+    """Components of a GLSL type: a scalar 1, a vector N, matN N*N, T[n] n times T's."""
     parts = array_parts(type_name)
     if parts is not None:
         return size(parts[0]) * parts[1]
-    return 1 if type_name in ("float", "int", "bool") else TYPES[type_name].size
+    return 1 if type_name in SCALAR_TYPES else TYPES[type_name].size
 
 
 def is_integer(type_name):
-    """True for int and bool (and arrays of them): stored as int32 (in attribute buffers and uniforms)."""
-    return (array_parts(type_name) or (type_name,))[0] in ("int", "bool")
+    """True for the int, uint and bool types (and arrays of them): stored as int32 words (in attribute buffers
+    and uniforms; a uint's bits)."""
+    return component_type((array_parts(type_name) or (type_name,))[0]) in ("int", "uint", "bool")

@@ -71,7 +71,12 @@ def generated_identifiers():
 
 
 def _chunks(names, size):
-    return [names[i:i + size] for i in range(0, len(names), size)]
+    """The names in groups of at most `size`, none of one alone (a program's attributes are a position and at
+    least one float): a last group of one takes the previous group's last name."""
+    chunks = [names[i:i + size] for i in range(0, len(names), size)]
+    if len(chunks) > 1 and len(chunks[-1]) == 1:
+        chunks[-1].insert(0, chunks[-2].pop())
+    return chunks
 
 
 def _programs():

@@ -125,6 +125,26 @@ def fragment_array_of_wrong_length(v_color: vec3) -> vec4:
     return vec4(v_color, w[0])
 
 
+def fragment_mixes_int_and_uint(v_color: vec3, *, count: int, seed: uint) -> vec4:
+    return vec4(v_color, float(count + seed))  # line 129
+
+
+def fragment_divides_ivecs(v_color: vec3, *, cells: ivec2) -> vec4:
+    return vec4(v_color, float((cells / 2).x))  # line 133
+
+
+def fragment_shifts_scalar_by_vector(v_color: vec3, *, cells: ivec2) -> vec4:
+    return vec4(v_color, float((7 << cells).x))  # line 137
+
+
+def fragment_modf_as_expression(v_color: vec3) -> vec4:
+    return vec4(v_color, modf(v_color.x))  # line 141
+
+
+def fragment_uvec_from_ivec_operands(v_color: vec3, *, cells: ivec2, mask: uvec2) -> vec4:
+    return vec4(v_color, float((cells & mask).x))  # line 145
+
+
 MISTAKES = {
     "vertex_returns_too_few": (15, "returns 2 values, but its annotation makes it return 3: gl_Position, v_color, v_uv"),
     "vertex_returns_too_many": (19, "returns 3 values, but its annotation makes it return 2: gl_Position, v_color"),
@@ -149,4 +169,9 @@ MISTAKES = {
     "fragment_wrong_builtin_arguments": (111, "dot\\(vec3, float\\): no such built-in; it takes dot\\(T, T\\)"),
     "fragment_array_index_outside": (120, "index 3 is outside float\\[3\\] \\(0 to 2\\)"),
     "fragment_array_of_wrong_length": (124, "array\\(float, 3\\)\\(...\\) takes 3 values, given 2"),
+    "fragment_mixes_int_and_uint": (129, "int \\+ uint: int and uint do not mix in GLSL 3.30; convert one"),
+    "fragment_divides_ivecs": (133, "ivec2 / int: Python and GLSL disagree on it; write a // b"),
+    "fragment_shifts_scalar_by_vector": (137, "int << ivec2: shift a vector by a scalar or by a vector of its size"),
+    "fragment_modf_as_expression": (141, "modf gives two values: write fraction, whole = modf\\(x\\)"),
+    "fragment_uvec_from_ivec_operands": (145, "ivec2 & uvec2: int and uint do not mix"),
 }

@@ -45,3 +45,25 @@ def test_struct_uniforms_are_their_members_as_in_moderngl():
 
     emulated, expected = on_both(members)
     assert emulated == expected
+
+
+@pytest.mark.gl
+def test_integer_uniforms_and_attributes_as_in_moderngl():
+    """uint, ivec3, uvec2, bvec3 and ivec2[2] uniforms read back as moderngl reads them (a uint above 2**31 as
+    itself, bools as bools); uint and ivec2 attributes take moderngl's 'u' and 'i' formats."""
+    scene = load_scene(SCENES / "integer_vectors.py")
+
+    def members(ctx):
+        from pipeline.tools.scene import program_pair
+        prog = program_pair(ctx, python=(scene.vertex, scene.fragment), glsl=(scene.VERTEX_GLSL, scene.FRAGMENT_GLSL))
+        prog["u_seed"].value = 4000000000
+        prog["u_offset"].value = (-7, 11, 1 << 30)
+        prog["u_mask"].write(np.array([0xFFFFFFFF, 3], "u4").tobytes())
+        prog["u_flags"].value = (False, True, True)
+        prog["u_steps"].value = [(3, -9), (-100, 5)]
+        uniforms = [(name, prog[name].dimension, prog[name].array_length, prog[name].value, prog[name].read())
+                    for name in ("u_seed", "u_offset", "u_mask", "u_flags", "u_steps")]
+        return uniforms, [(name, prog[name].shape, prog[name].dimension) for name in ("in_id", "in_cell")]
+
+    emulated, expected = on_both(members)
+    assert emulated == expected

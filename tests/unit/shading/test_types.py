@@ -7,7 +7,7 @@ import pytest
 import pipeline.glsl as G
 from pipeline.glsl import *   # noqa: F401,F403
 from pipeline.shading import storage
-from pipeline.shading.types import TYPES, is_integer, size
+from pipeline.shading.types import TYPES, component_type, is_integer, size, vector_size, vector_type
 
 
 def test_type_attributes():
@@ -16,8 +16,14 @@ def test_type_attributes():
     assert TYPES["vec3"] is vec3 and TYPES["float"] is np.float32
     assert [size(t) for t in ("float", "int", "bool", "vec2", "vec4", "mat3", "mat4")] == [1, 1, 1, 2, 4, 9, 16]
     assert is_integer("int") and is_integer("bool") and not is_integer("float") and not is_integer("vec3")
-    for t in TYPES:   # the loaders and storers generated kernels import by name
-        assert callable(getattr(storage, f"load_{t}")) and callable(getattr(storage, f"store_{t}")), t
+    assert is_integer("uint") and is_integer("uvec3") and is_integer("ivec2[4]") and is_integer("bvec2")
+    assert [component_type(t) for t in ("ivec3", "uvec2", "bvec4", "vec2", "mat3", "uint")] == \
+        ["int", "uint", "bool", "float", "float", "uint"]
+    assert vector_type("uint", 3) == "uvec3" and vector_type("int", 1) == "int" and vector_size("ivec4") == 4
+    for t in TYPES:   # the loaders and storers generated kernels import by name (integer varyings: their bits)
+        assert callable(getattr(storage, f"load_{t}")), t
+        if component_type(t) == "float":
+            assert callable(getattr(storage, f"store_{t}")), t
     for name in G.__all__:
         assert hasattr(G, name), name
 
