@@ -1,8 +1,8 @@
 """`python -m pipeline fuzz-expressions --expressions N --seed S`: random expressions, bit for bit.
 
-Each expression is a random tree over the dialect's float, vec3, int and bvec3 values (varyings, uniforms,
-gl_FragCoord), operators (int ones included: // % & | ^ << >>), conversions, built-ins (the int, relational
-and matrix ones too), selects and local arrays. A program
+Each expression is a random tree over the dialect's float, vec3, int, bvec3, ivec3 and uvec3 values
+(varyings, uniforms, gl_FragCoord), operators (integer ones included: // % & | ^ << >>), conversions, built-ins
+(the integer, relational and matrix ones too), selects and local arrays. A program
 evaluates up to --per-program of them, one per block of 8x8 pixels, and writes the 32 bits of each value
 as the four bytes of its pixel (floatBitsToInt; every NaN as one pattern), so a difference in the last bit
 shows. The program is drawn by the emulator, by the emulator in debug mode, and by llvmpipe through its
@@ -25,7 +25,11 @@ FLOAT_LEAVES = ("v_a.x", "v_a.y", "v_a.z", "v_b", "u_s", "gl_FragCoord.x")
 VEC3_LEAVES = ("v_a", "u_v", "v_a.zxy")
 INT_LEAVES = ("column", "row", "u_i")
 BVEC3_LEAVES = ("lessThan(v_a, u_v)", "greaterThanEqual(v_a.zxy, v_a)")
-LEAVES = {"float": FLOAT_LEAVES, "vec3": VEC3_LEAVES, "int": INT_LEAVES, "bvec3": BVEC3_LEAVES}
+IVEC3_LEAVES = ("ivec3(column, row, u_i)", "ivec3(v_a * 1000.0)")
+UVEC3_LEAVES = ("uvec3(column, row, u_i) * 2654435761", "floatBitsToUint(v_a)")
+LEAVES = {"float": FLOAT_LEAVES, "vec3": VEC3_LEAVES, "int": INT_LEAVES, "bvec3": BVEC3_LEAVES,
+          "ivec3": IVEC3_LEAVES, "uvec3": UVEC3_LEAVES}
+INTEGER_VECTORS = ("ivec3", "uvec3")
 # the dialect's other values, each spelled with a {k} per operand: (type, template, operand types)
 TEMPLATES = (
     ("float", "atan({0}, {1})", ("float", "float")),
@@ -43,6 +47,24 @@ TEMPLATES = (
     ("bvec3", "lessThan({0}, {1})", ("vec3", "vec3")), ("bvec3", "notEqual({0}, {1})", ("vec3", "vec3")),
     ("bvec3", "not_({0})", ("bvec3",)), ("bvec3", "equal(floor({0}), floor({1}))", ("vec3", "vec3")),
     ("bvec3", "isnan({0})", ("vec3",)),
+    # integer vectors: conversions (out-of-range ones too), operators, built-ins, their bits
+    ("ivec3", "ivec3({0})", ("vec3",)), ("uvec3", "uvec3({0} * 1e9)", ("vec3",)), ("uvec3", "uvec3({0})", ("ivec3",)),
+    ("ivec3", "ivec3({0})", ("uvec3",)), ("vec3", "vec3({0})", ("ivec3",)), ("vec3", "vec3({0})", ("uvec3",)),
+    ("ivec3", "({0} * {1})", ("ivec3", "ivec3")), ("uvec3", "({0} * {1})", ("uvec3", "uvec3")),
+    ("ivec3", "({0} // {1})", ("ivec3", "ivec3")), ("uvec3", "({0} // {1})", ("uvec3", "uvec3")),
+    ("ivec3", "({0} % {1})", ("ivec3", "ivec3")), ("uvec3", "({0} % {1})", ("uvec3", "uvec3")),
+    ("ivec3", "({0} + {1} * 7)", ("ivec3", "ivec3")), ("uvec3", "({0} - {1})", ("uvec3", "uvec3")),
+    ("ivec3", "({0} >> {1})", ("ivec3", "uvec3")), ("uvec3", "({0} >> {1})", ("uvec3", "ivec3")),
+    ("uvec3", "({0} ^ ({1} << 5))", ("uvec3", "uvec3")), ("ivec3", "(~{0} & {1})", ("ivec3", "ivec3")),
+    ("ivec3", "abs({0})", ("ivec3",)), ("ivec3", "sign({0})", ("ivec3",)),
+    ("ivec3", "clamp({0}, -9, {1})", ("ivec3", "int")), ("uvec3", "min({0}, {1})", ("uvec3", "uvec3")),
+    ("uvec3", "max({0}, uint(7))", ("uvec3",)), ("ivec3", "floatBitsToInt({0})", ("vec3",)),
+    ("uvec3", "floatBitsToUint({0})", ("vec3",)), ("vec3", "intBitsToFloat({0} & ivec3(0x3FFFFFFF))", ("ivec3",)),
+    ("vec3", "uintBitsToFloat({0} >> 2)", ("uvec3",)),
+    ("bvec3", "lessThan({0}, {1})", ("ivec3", "ivec3")), ("bvec3", "greaterThanEqual({0}, {1})", ("uvec3", "uvec3")),
+    ("bvec3", "equal({0}, {1})", ("ivec3", "ivec3")),
+    ("int", "{0}.y", ("ivec3",)), ("int", "int({0}.z)", ("uvec3",)), ("float", "float({0}.x)", ("uvec3",)),
+    ("float", "float({0}[1] >> 3)", ("ivec3",)),
 )
 FLOAT_CONSTANTS = (0.5, 0.25, 0.75, 1.5, 3.0, 0.125, 7.0)
 INT_CONSTANTS = (3, 7, 255, 1000003, -5, 31, 33)
@@ -102,7 +124,7 @@ def random_expression(rng, type_, depth):
     if depth == 0 or rng.random() < 0.2:
         return _leaf(rng, type_)
     sub = lambda t=type_: random_expression(rng, t, depth - 1)
-    if type_ == "bvec3" or rng.random() < 0.15:
+    if type_ in ("bvec3", *INTEGER_VECTORS) or rng.random() < 0.15:
         return _template(rng, type_, depth)
     if type_ == "int":
         choice = rng.integers(6)

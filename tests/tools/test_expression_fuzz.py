@@ -23,7 +23,7 @@ def test_random_expressions_have_the_type_asked_for():
     for type_ in ("float", "vec3", "int"):
         for _ in range(50):
             expression = random_expression(rng, type_, 4)
-            assert expression.type == type_ and all(n.type in ("float", "vec3", "int", "bvec3")
+            assert expression.type == type_ and all(n.type in ("float", "vec3", "int", "bvec3", "ivec3", "uvec3")
                                                     for n in expression.nodes())
 
 
