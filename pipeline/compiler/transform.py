@@ -19,6 +19,7 @@ derives from the program's contents: a cached kernel that inlines them rebuilds 
 importing that module by name (numba/core/environment.py _rebuild_env), so the name must not depend on
 where the user's file was, or on whether its module is in sys.modules at all."""
 import ast
+import builtins
 import sys
 from copy import deepcopy
 from types import ModuleType
@@ -26,11 +27,14 @@ from types import ModuleType
 import numba
 import numpy as np
 
+from .. import glsl
 from ..shading import integer
 from ..shading.qualifiers import Discard
 from ..shading import types as shading_types
 from ..shading.types import _swizzle, vec4
 from .interface import module_helpers, source_tree
+from .algebraic import CALLED, Algebraic
+from .builtins import BY_OBJECT
 from .reassociate import rebalance
 from .typecheck import position
 
@@ -220,7 +224,8 @@ class _PipelineNames:
     """The names the rewritten code binds the pipeline's objects to, and its temporaries: none of them appears
     in the shader's module."""
     OBJECTS = {"float32": np.float32, **{name: getattr(integer, name) for name in integer.__all__},
-               **{name: cls for name, cls in shading_types.TYPES.items() if name not in shading_types.SCALAR_TYPES}}
+               **{name: cls for name, cls in shading_types.TYPES.items() if name not in shading_types.SCALAR_TYPES},
+               **{name: getattr(glsl, name) for name in CALLED}}      # the built-ins algebraic.py's rules call
 
     def __init__(self, namespace, functions, structs):
         self.taken = _names_in(namespace, functions)
@@ -241,7 +246,8 @@ def _rewritten(function, kind, names, types, namespace, compiled):
     """The function compiled from its source with GLSL's semantics (the module docstring), in `namespace`:
     for Numba (`compiled`: uniforms passed by position, a fragment shader returning (colour, alive)), or as
     plain Python for debug mode (same file and lines, so a debugger still stops in the user's file)."""
-    tree = _GlslSemantics(names, types).visit(source_tree(function))
+    tree = Algebraic(types.expression_types(function), _builtin_names(function), names).visit(source_tree(function))
+    tree = _GlslSemantics(names, types).visit(tree)
     tree = _Float32Literals(names).visit(rebalance(tree))
     if compiled:
         arguments = tree.body[0].args
@@ -253,6 +259,18 @@ def _rewritten(function, kind, names, types, namespace, compiled):
     local = {}
     exec(compile(tree, function.__code__.co_filename, "exec"), namespace, local)
     return local[function.__name__]
+
+
+def _builtin_names(function):
+    """The dialect built-in or vector constructor a call names, as the function's module resolves it, else None."""
+    def name(call):
+        if not isinstance(call.func, ast.Name):
+            return None
+        target = function.__globals__.get(call.func.id, getattr(builtins, call.func.id, None))
+        builtin = BY_OBJECT.get(id(target))
+        return builtin.name if builtin is not None else shading_types.type_name_of(target) \
+            if isinstance(target, type) else None
+    return name
 
 
 def _namespace(function, kind, types, compiled, namespace):

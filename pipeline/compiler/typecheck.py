@@ -108,6 +108,19 @@ class ShaderTypes:
         serves every instance)."""
         return self._merged("converted")
 
+    def expression_types(self, function):
+        """Position of each expression of `function` (the shader or a helper) -> its type, where every typing of
+        the function gives it one type; None where they differ (a helper called with an int and with a float)."""
+        found = {}
+        for typed in (self.shader, *self.helpers):
+            if typed.function is function:
+                for node in ast.walk(typed.tree):
+                    if id(node) in typed.expressions:
+                        key = position(node)
+                        found[key] = typed.expressions[id(node)] if found.get(key, typed.expressions[id(node)]) == \
+                            typed.expressions[id(node)] else None
+        return found
+
     @property
     def casts(self):
         """Position of each int(x) and uint(x) -> the shading/integer.py function that converts x."""

@@ -26,7 +26,7 @@ VEC3_LEAVES = ("v_a", "u_v", "v_a.zxy")
 INT_LEAVES = ("column", "row", "u_i")
 BVEC3_LEAVES = ("lessThan(v_a, u_v)", "greaterThanEqual(v_a.zxy, v_a)")
 IVEC3_LEAVES = ("ivec3(column, row, u_i)", "ivec3(v_a * 1000.0)")
-UVEC3_LEAVES = ("uvec3(column, row, u_i) * 2654435761", "floatBitsToUint(v_a)")
+UVEC3_LEAVES = ("(uvec3(column, row, u_i) * 2654435761)", "floatBitsToUint(v_a)")
 LEAVES = {"float": FLOAT_LEAVES, "vec3": VEC3_LEAVES, "int": INT_LEAVES, "bvec3": BVEC3_LEAVES,
           "ivec3": IVEC3_LEAVES, "uvec3": UVEC3_LEAVES}
 INTEGER_VECTORS = ("ivec3", "uvec3")
