@@ -1,19 +1,31 @@
 """Mesa's algebraic rewrites of float arithmetic, mirrored: before llvmpipe compiles a shader, Mesa rewrites
-expressions whose value it may change (src/compiler/nir/nir_opt_algebraic.py, run on every GLSL shader; the
+expressions in ways that change their value (src/compiler/nir/nir_opt_algebraic.py, run on every GLSL shader; its
 `~` rules are "inexact", allowed because GLSL arithmetic is not `precise`), so the emulator evaluates the
-rewritten expression too. Each rule is declared once, below, as a pair of dialect expressions: `a`, `b` match
-any expression of the rewritten expression's float type (scalar or vector), a number matches that constant (a literal, or a vector constructor of
-equal literals: NIR sees a splat); `+` and `*` match either way round, as NIR's commutative ops do. Every rule
-is checked against llvmpipe, expression by expression (tests/conformance/test_algebraic.py).
+rewritten expression too.
 
-Only the written expression is searched: NIR also sees through locals (`y = sqrt(x); y * y` is its
-`fsqrt(x) * fsqrt(x)`) and through the built-ins it expands (dot, length, mix...), which this does not.
-The translator keeps the tree as written: Mesa rewrites the translation itself."""
+Each rule is declared once, below, as a pair of dialect expressions. `a`, `b`, `c` match any expression of the
+rewritten expression's float type (scalar or vector), `p`, `q` a product and `r` anything else (NIR's is_fmul
+and is_not_fmul), `K`, `C` any constant (folded in float32 where the replacement combines them); a number
+matches that constant (a literal, or a vector constructor of equal literals: NIR sees a splat); `+` and `*`
+match either way round, and one variable matches one value (x*y is y*x), as in NIR. NIR sees dot, length,
+distance and cross as scalar arithmetic (nir_lower_alu_to_scalar runs first), so these are written out
+component by component where their operands allow it without repeating a call, and the rules apply inside.
+Every rule is checked against llvmpipe (tests/conformance/test_algebraic.py).
+
+mix(x, y, t) is lowered as nir_lower_flrp lowers it (per component; sharing is modelled between two vector mixes
+or two scalar ones, not a vector's component and a scalar mix, where llvmpipe's choice was not found).
+
+Not mirrored: what NIR sees through locals (`y = sqrt(x); y * y` is its `fsqrt(x) * fsqrt(x)`), the built-ins
+it expands otherwise (normalize, smoothstep, refract...), and the rest of its ~580 rules; Mesa 22.3's
+passes and rules are summarised in notes/mesa-float-rewrites.md. The translator keeps the tree as written:
+Mesa rewrites the translation itself."""
 import ast
 from copy import deepcopy
 from dataclasses import dataclass
 
-from .builtins import BY_OBJECT
+import numpy as np
+
+from ..shading.types import _swizzle, vector_size
 from .typecheck import position
 
 RULES = (
@@ -29,8 +41,42 @@ RULES = (
     ("a + 0.0", "a"),
     ("a * 0.0", "0.0"),
     ("a * -1.0", "-a"),
+    ("a - a", "0.0"),
+    ("(a + b) - a", "b"),
+    ("a + (b - a)", "b"),
+    # exponentials and logarithms of each other (nir_opt_algebraic.py; GLSL IR's opt_algebraic for exp and log)
+    ("exp2(log2(a))", "a"),
+    ("log2(exp2(a))", "a"),
+    ("exp(log(a))", "a"),
+    ("log(exp(a))", "a"),
+    ("log2(1.0 / a)", "-log2(a)"),
+    ("log2(inversesqrt(a))", "-0.5 * log2(a)"),
+    ("log2(pow(a, b))", "b * log2(a)"),
+    ("sqrt(exp2(a))", "exp2(0.5 * a)"),
+    ("1.0 / exp2(a)", "exp2(-a)"),
+    ("inversesqrt(exp2(a))", "exp2(-0.5 * a)"),
+    ("exp2(a) * exp2(b)", "exp2(a + b)"),
+    ("1.0 / (1.0 / a)", "a"),
+    ("1.0 / inversesqrt(a)", "sqrt(a)"),
+    # float(int(x)) truncates (#619)
+    ("float(int(a))", "trunc(a)"),
+    # a common factor taken out (`~fadd` #45)
+    ("a * b + a * c", "a * (b + c)"),
+    # constants gathered (K, C: constants, folded in float32 as nir_opt_constant_folding does; #1210, #1217, #1218)
+    ("K + (a + C)", "a + (K + C)"),
+    ("(a + C) - K", "a + (C - K)"),
+    ("(a - C) + K", "a + (K - C)"),
+    ("(a - C) - K", "a - (C + K)"),
+    ("K - (a + C)", "(K - C) - a"),
+    ("K * (a * C)", "a * (K * C)"),
+    # a sum of two products and a third term: the term added to the first product (#1227)
+    ("(p + q) + r", "(p + r) + q"),
+    ("(p + q) - r", "(p - r) + q"),                   # a - b is a + -b to NIR
+    ("(p - q) - r", "(p - r) - q"),
 )
-_VARIABLES = ("a", "b")
+_VARIABLES = ("a", "b", "c", "p", "q", "r")
+_CONSTANTS = ("K", "C")
+_PRODUCTS, _NOT_PRODUCTS = ("p", "q"), ("r",)      # NIR's is_fmul and is_not_fmul (through a negation)
 _COMMUTATIVE = (ast.Add, ast.Mult)
 
 
@@ -48,10 +94,9 @@ def _parse(text):
 COMPILED_RULES = tuple(Rule(_parse(search), _parse(replace), f"{search} -> {replace}") for search, replace in RULES)
 # the built-ins the replacements call, which the rewritten code must reach under names of the pipeline's own
 CALLED = sorted({node.func.id for rule in COMPILED_RULES for node in ast.walk(rule.replace)
-                 if isinstance(node, ast.Call)})
-
-
+                 if isinstance(node, ast.Call)} | {"sqrt", "mix"})   # sqrt, mix: the built-ins written out
 _FLOAT_TYPES = ("float", "vec2", "vec3", "vec4")
+
 
 
 class Algebraic(ast.NodeTransformer):
@@ -62,24 +107,202 @@ class Algebraic(ast.NodeTransformer):
 
     def __init__(self, types, builtin_name, names):
         self.types, self.names = types, names
+        self.created = {}             # id of a node this pass made -> its type
         own = {names[stem]: stem for stem in (*CALLED, "vec2", "vec3", "vec4")}       # the replacements' calls
         self.builtin_name = lambda call: own.get(getattr(call.func, "id", None)) or builtin_name(call)
 
     def type_of(self, node):
+        if id(node) in self.created:
+            return self.created[id(node)]
         return self.types.get(position(node)) if hasattr(node, "end_col_offset") else None
+
+    def new(self, node, type_, where):
+        """A node this pass makes: of `type_`, at `where`'s place in the file (for errors and debuggers)."""
+        self.created[id(node)] = type_
+        return ast.copy_location(node, where)
+
+    def copy(self, node):
+        """A deep copy that keeps the types of the nodes this pass made."""
+        duplicate = deepcopy(node)
+        for original, copied in zip(ast.walk(node), ast.walk(duplicate)):
+            if id(original) in self.created:
+                self.created[id(copied)] = self.created[id(original)]
+        return duplicate
+
+    def call(self, stem, arguments, type_, where):
+        function = self.new(ast.Name(self.names[stem], ast.Load()), None, where)
+        return self.new(ast.Call(function, arguments, []), type_, where)
 
     def float_typed(self, node):
         return self.type_of(node) in _FLOAT_TYPES
 
-    def visit(self, node):
+    def visit(self, node, depth=0):
+        if isinstance(node, ast.FunctionDef):
+            self.mix_pairs = self.mixes_sharing(node)
         node = super().visit(node)
-        if isinstance(node, ast.expr) and hasattr(node, "end_col_offset"):
-            for _ in range(8):                         # a rewrite can enable another (exp2(log2) -> pow -> a * a)
-                rewritten = self.rewrite(node)
-                if rewritten is None:
-                    break
-                node = rewritten
+        if isinstance(node, ast.expr) and hasattr(node, "end_col_offset") and depth < 8:
+            rewritten = self.expand(node) or self.rewrite(node)
+            if rewritten is not None:                  # its new parts may match rules in turn (exp2(log2) -> pow)
+                node = self.visit_rewritten(rewritten, depth + 1)
         return node
+
+    def visit_rewritten(self, node, depth):
+        for field, value in ast.iter_fields(node):
+            if isinstance(value, list):
+                setattr(node, field, [self.visit_rewritten(v, depth) if isinstance(v, ast.expr) else v for v in value])
+            elif isinstance(value, ast.expr):
+                setattr(node, field, self.visit_rewritten(value, depth))
+        if hasattr(node, "end_col_offset") and depth < 8:
+            rewritten = self.expand(node) or self.rewrite(node)
+            if rewritten is not None:
+                return self.visit_rewritten(rewritten, depth + 1)
+        return node
+
+    def expand(self, node):
+        """dot, length, distance and cross of vectors whose components can be written out, scalarized as NIR has
+        them before its rewrites (dot3 is (a.z*b.z + a.y*b.y) + a.x*b.x, as shading/geometric.py sums it), else
+        None."""
+        name = self.builtin_name(node) if isinstance(node, ast.Call) else None
+        if isinstance(node, (ast.BinOp, ast.UnaryOp)) and self.type_of(node) == "vec3" and any(
+                isinstance(n, ast.Call) and self.builtin_name(n) == "cross" for n in ast.walk(node)):
+            components = [self.component(node, k, node) for k in range(3)]      # arithmetic on a cross product:
+            if None not in components:                                         # per component, as NIR has it
+                return self.call("vec3", components, "vec3", node)
+        if name == "mix" and self.type_of(node.args[2]) in _FLOAT_TYPES:
+            return self.mix(node, *node.args)
+        if name not in ("dot", "length", "distance", "cross"):
+            return None
+        n = vector_size(self.type_of(node.args[0]) or "float")
+        if n == 1 or self.type_of(node) is None:
+            return None
+        components = [[self.component(argument, k, node) for k in range(n)] for argument in node.args]
+        if any(c is None for column in components for c in column):
+            return None
+        if name == "cross":
+            return self.call("vec3", [self.cross(*components, k, node) for k in range(3)], "vec3", node)
+        if name == "distance":                          # length(a - b)
+            components = [[self.new(ast.BinOp(a, ast.Sub(), b), "float", node) for a, b in zip(*components)]]
+        left, right = (components[0], components[1]) if name == "dot" else \
+            (components[0], [self.copy(c) for c in components[0]])
+        total = None
+        for k in reversed(range(n)):
+            product = self.new(ast.BinOp(left[k], ast.Mult(), right[k]), "float", node)
+            total = product if total is None else self.new(ast.BinOp(total, ast.Add(), product), "float", node)
+        return total if name == "dot" else self.call("sqrt", [total], "float", node)
+
+    def mixes_sharing(self, function):
+        """The (block, role, value, t) keys, per component, that two or more of the function's scalarized
+        mix(x, y, t) calls share: the same x and t, or the same y and t, in one block of statements (nir_lower_flrp
+        then keeps both exact; in different branches NIR loads the same input as different values)."""
+        counts, self.mix_blocks = {}, {}
+        for block, expression in _expressions_by_block(function.body):
+            for node in ast.walk(expression):
+                if isinstance(node, ast.Call) and self.builtin_name(node) == "mix" and len(node.args) == 3 and \
+                        self.type_of(node.args[2]) in _FLOAT_TYPES:
+                    self.mix_blocks[id(node)] = block
+                    for k in range(vector_size(self.type_of(node) or "float")):
+                        for key in self.mix_keys(node, node.args, k):
+                            counts[key] = counts.get(key, 0) + 1
+        return {key for key, count in counts.items() if count > 1}
+
+    def mix_keys(self, call, arguments, k):
+        block = (self.mix_blocks.get(id(call)), self.type_of(call))
+        x, y, t = (self.component_text(a, k, call) for a in arguments)
+        return (block, "x", x, t), (block, "y", y, t)
+
+    def component_text(self, node, k, where):
+        if self.type_of(node) == "float":
+            return _canonical(node)
+        component = self.component(node, k, where)
+        return _canonical(component) if component is not None else f"{_canonical(node)}[{k}]"
+
+    def mix(self, node, x, y, t):
+        """mix(x, y, t) with a float t as Mesa computes it: GLSL IR's lrp simplifications (opt_algebraic.cpp), then
+        nir_lower_flrp's choice, per component, between `x + t*(y - x)` (shading/scalar.py's mix) and the exact
+        `x*(1 - t) + y*t` (notes/mesa-float-rewrites.md, 1.5)."""
+        type_, constant = self.type_of(node), lambda e: _constant_value(e, self.builtin_name)
+        xv, yv, tv = constant(x), constant(y), constant(t)
+        if tv == 0.0 or _canonical(x) == _canonical(y):
+            return self.copy(x)
+        if tv == 1.0:
+            return self.copy(y)
+        if xv == 0.0:
+            return self.new(ast.BinOp(self.copy(y), ast.Mult(), self.copy(t)), type_, node)
+        if yv == 0.0:
+            return self.new(ast.BinOp(self.copy(x), ast.Mult(), self.one_minus(t, tv, node)), type_, node)
+        near = xv is not None and yv is not None and xv != 0.0 and yv != 0.0 and \
+            abs(np.frexp(np.float32(xv))[1] - np.frexp(np.float32(yv))[1]) <= 11
+        if near:
+            return None                               # the fast form: the dialect's mix
+        if xv in (1.0, -1.0):                         # (1 - t) + y*t, (-1 + t) + y*t
+            start = self.new(ast.BinOp(self.copy(x), ast.Sub() if xv == 1.0 else ast.Add(), self.copy(t)), type_, node)
+            return self.new(ast.BinOp(start, ast.Add(), self.new(ast.BinOp(self.copy(y), ast.Mult(), self.copy(t)),
+                                                                  type_, node)), type_, node)
+        n = vector_size(type_)
+        exact = [yv in (1.0, -1.0) or tv is not None or bool(set(self.mix_keys(node, (x, y, t), k)) & self.mix_pairs)
+                 for k in range(n)]
+        if all(exact):
+            return self.exact_mix(x, y, t, tv, type_, node)
+        if not any(exact):
+            return None
+        components = [[self.component(a, k, node) if self.type_of(a) != "float" else self.copy(a) for a in (x, y, t)]
+                      for k in range(n)]
+        if any(c is None for column in components for c in column):
+            return None
+        parts = [self.exact_mix(*column, tv, "float", node) if exact_k else
+                 self.call("mix", column, "float", node) for column, exact_k in zip(components, exact)]
+        return self.call(type_, parts, type_, node)
+
+    def one_minus(self, t, tv, where):
+        if tv is not None:
+            return self.new(ast.Constant(float(np.float32(1.0) - np.float32(tv))), "float", where)
+        return self.new(ast.BinOp(self.new(ast.Constant(1.0), "float", where), ast.Sub(), self.copy(t)),
+                        self.type_of(t), where)
+
+    def exact_mix(self, x, y, t, tv, type_, where):
+        """x*(1 - t) + y*t."""
+        x_part = self.new(ast.BinOp(self.copy(x), ast.Mult(), self.one_minus(t, tv, where)), type_, where)
+        y_part = self.new(ast.BinOp(self.copy(y), ast.Mult(), self.copy(t)), type_, where)
+        return self.new(ast.BinOp(x_part, ast.Add(), y_part), type_, where)
+
+    def cross(self, a, b, k, where):
+        """Component k of cross(a, b) from the components of a and b: a.y*b.z - b.y*a.z, ... (shading/geometric.py)."""
+        i, j = (k + 1) % 3, (k + 2) % 3
+        first = self.new(ast.BinOp(self.copy(a[i]), ast.Mult(), self.copy(b[j])), "float", where)
+        second = self.new(ast.BinOp(self.copy(b[i]), ast.Mult(), self.copy(a[j])), "float", where)
+        return self.new(ast.BinOp(first, ast.Sub(), second), "float", where)
+
+    def component(self, node, k, where):
+        """Component k of a vector expression, written out without repeating a call: a variable's or member's
+        component, a swizzle's, a constructor's argument, a cross product's, componentwise arithmetic of such
+        (a scalar operand without calls is repeated); else None."""
+        type_ = self.type_of(node)
+        if type_ == "float":
+            return self.copy(node) if not any(isinstance(n, ast.Call) for n in ast.walk(node)) else None
+        if type_ not in _FLOAT_TYPES:
+            return None
+        swizzle = isinstance(node, ast.Attribute) and _swizzle(node.attr, 4) is not None
+        if isinstance(node, (ast.Name, ast.Subscript)) or (isinstance(node, ast.Attribute) and not swizzle):
+            return self.new(ast.Attribute(self.copy(node), "xyzw"[k], ast.Load()), "float", where)
+        if swizzle:
+            return self.component(node.value, _swizzle(node.attr, 4)[k], where)
+        if isinstance(node, ast.BinOp) and isinstance(node.op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
+            left, right = self.component(node.left, k, where), self.component(node.right, k, where)
+            return None if left is None or right is None else self.new(ast.BinOp(left, node.op, right), "float", where)
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            operand = self.component(node.operand, k, where)
+            return None if operand is None else self.new(ast.UnaryOp(ast.USub(), operand), "float", where)
+        name = self.builtin_name(node) if isinstance(node, ast.Call) else None
+        if name in ("vec2", "vec3", "vec4"):
+            parts = [(argument, c) for argument in node.args for c in range(vector_size(self.type_of(argument) or ""))]
+            parts = parts * 4 if len(parts) == 1 else parts              # a splat
+            if len(parts) <= k or any(self.type_of(a) not in _FLOAT_TYPES for a, _ in parts):
+                return None
+            return self.component(*parts[k], where)
+        if name == "cross":
+            columns = [[self.component(argument, c, where) for c in range(3)] for argument in node.args]
+            return None if any(c is None for column in columns for c in column) else self.cross(*columns, k, where)
+        return None
 
     def rewrite(self, node):
         if not self.float_typed(node):
@@ -90,8 +313,7 @@ class Algebraic(ast.NodeTransformer):
             if bound is not None:
                 replacement = self.build(rule.replace, bound, node)
                 if isinstance(replacement, ast.Constant) and self.type_of(node) != "float":   # a * 0.0 of a vec3
-                    constructor = ast.copy_location(ast.Name(self.names[self.type_of(node)], ast.Load()), node)
-                    replacement = ast.copy_location(ast.Call(constructor, [replacement], []), node)
+                    replacement = self.call(self.type_of(node), [replacement], self.type_of(node), node)
                 return replacement
         return None
 
@@ -100,9 +322,16 @@ class Algebraic(ast.NodeTransformer):
         if isinstance(pattern, ast.Name) and pattern.id in _VARIABLES:
             if self.type_of(node) != self.matched_type:     # of the rewritten expression's type: a * 1.0 -> a
                 return None
-            if pattern.id in bound:
-                return bound if ast.dump(bound[pattern.id]) == ast.dump(node) else None
+            if (pattern.id in _PRODUCTS) != _is_product(node) and pattern.id in _PRODUCTS + _NOT_PRODUCTS:
+                return None
+            if pattern.id in bound:                         # one value (NIR: one SSA value, x*y being y*x)
+                return bound if _canonical(bound[pattern.id]) == _canonical(node) else None
             return {**bound, pattern.id: node}
+        if isinstance(pattern, ast.Name) and pattern.id in _CONSTANTS:
+            value = _constant_value(node, self.builtin_name)
+            if value is None or (pattern.id in bound and bound[pattern.id] != value):
+                return None
+            return {**bound, pattern.id: value}
         value = _constant(pattern)
         if value is not None:
             return bound if _constant_value(node, self.builtin_name) == value else None
@@ -130,21 +359,66 @@ class Algebraic(ast.NodeTransformer):
         raise AssertionError(f"unsupported pattern {ast.dump(pattern)}")
 
     def build(self, template, bound, where):
-        """The replacement, each new node at the position of the expression it replaces (its type: the new nodes
-        are float expressions, never among the positions the other passes rewrite)."""
+        """The replacement of `where`: its new operations are of `where`'s type."""
+        type_ = self.matched_type
         if isinstance(template, ast.Name) and template.id in _VARIABLES:
-            return deepcopy(bound[template.id])
+            return self.copy(bound[template.id])
+        if isinstance(template, ast.Name) and template.id in _CONSTANTS:
+            return self.new(ast.Constant(bound[template.id]), "float", where)
         if isinstance(template, ast.Constant):
-            return ast.copy_location(ast.Constant(template.value), where)
+            return self.new(ast.Constant(template.value), "float", where)
         if isinstance(template, ast.UnaryOp):
-            return ast.copy_location(ast.UnaryOp(template.op, self.build(template.operand, bound, where)), where)
+            return self.new(ast.UnaryOp(template.op, self.build(template.operand, bound, where)), type_, where)
         if isinstance(template, ast.BinOp):
-            return ast.copy_location(ast.BinOp(self.build(template.left, bound, where), template.op,
-                                               self.build(template.right, bound, where)), where)
+            folded = _folded(template, bound)
+            if folded is not None:
+                return self.new(ast.Constant(folded), "float", where)
+            return self.new(ast.BinOp(self.build(template.left, bound, where), template.op,
+                                      self.build(template.right, bound, where)), type_, where)
         if isinstance(template, ast.Call):
-            return ast.copy_location(ast.Call(ast.copy_location(ast.Name(self.names[template.func.id], ast.Load()), where),
-                                              [self.build(a, bound, where) for a in template.args], []), where)
+            return self.call(template.func.id, [self.build(a, bound, where) for a in template.args], type_, where)
         raise AssertionError(f"unsupported replacement {ast.dump(template)}")
+
+
+_FOLD = {ast.Add: lambda x, y: x + y, ast.Sub: lambda x, y: x - y, ast.Mult: lambda x, y: x * y}
+
+
+def _expressions_by_block(statements, block=0, counter=None):
+    """(block number, expression) for every expression of the statements, each block of statements (a body, an
+    if's branches, a loop's body) numbered on its own; a condition belongs to the block around it."""
+    counter = counter if counter is not None else [block]
+    for statement in statements:
+        for field, value in ast.iter_fields(statement):
+            if isinstance(value, ast.expr):
+                yield block, value
+            elif isinstance(value, list) and value and isinstance(value[0], ast.stmt):
+                counter[0] += 1
+                yield from _expressions_by_block(value, counter[0], counter)
+
+
+def _folded(template, bound):
+    """K + C, K * C of bound constants, computed in float32 (as Mesa folds them), else None."""
+    if isinstance(template.left, ast.Name) and isinstance(template.right, ast.Name) and \
+            {template.left.id, template.right.id} <= set(_CONSTANTS) and type(template.op) in _FOLD:
+        return float(_FOLD[type(template.op)](np.float32(bound[template.left.id]), np.float32(bound[template.right.id])))
+    return None
+
+
+def _canonical(node):
+    """A text that two expressions of one value share: their dumps, with + and * operands sorted."""
+    if isinstance(node, ast.BinOp) and isinstance(node.op, _COMMUTATIVE):
+        return f"({type(node.op).__name__} {' '.join(sorted((_canonical(node.left), _canonical(node.right))))})"
+    if isinstance(node, ast.BinOp):
+        return f"({type(node.op).__name__} {_canonical(node.left)} {_canonical(node.right)})"
+    if isinstance(node, ast.UnaryOp):
+        return f"({type(node.op).__name__} {_canonical(node.operand)})"
+    return ast.dump(node)
+
+
+def _is_product(node):
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        node = node.operand
+    return isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult)
 
 
 def _constant(pattern):

@@ -10,8 +10,8 @@ translation (pipeline.glsl_source); any expression whose bits differ is shrunk: 
 by their operands or by leaves as long as the difference stays (in the same pixels, so on the same
 inputs), down to a minimal expression.
 
-Constants go only next to a leaf (`v_b * 0.75`): NIR folds and reassociates constants, which the emulator
-does not mirror yet (README, Agreement). Exit codes: 0 no difference, 1 differences, 2 error.
+Constants go only next to a leaf (`v_b * 0.75`): NIR folds and reassociates constants in more ways than
+compiler/algebraic.py mirrors (README, Agreement). Exit codes: 0 no difference, 1 differences, 2 error.
 """
 from __future__ import annotations
 
