@@ -15,7 +15,10 @@ Every rule is checked against llvmpipe (tests/conformance/test_algebraic.py).
 mix(x, y, t) is lowered as nir_lower_flrp lowers it (per component; sharing is modelled between two vector mixes
 or two scalar ones, not a vector's component and a scalar mix, where llvmpipe's choice was not found).
 
-Not mirrored: what NIR sees through locals (`y = sqrt(x); y * y` is its `fsqrt(x) * fsqrt(x)`), the built-ins
+A constant may come from the module (`GAMMA = 2.0`) or from a local assigned once with a literal: Mesa propagates
+both before it rewrites (tests/scenes/constant_folds.py: 15.7% of pixels equal without this, 100% with).
+
+Not mirrored: other values NIR sees through locals (`y = sqrt(x); y * y` is its `fsqrt(x) * fsqrt(x)`), the built-ins
 it expands otherwise (normalize, smoothstep, refract...), and the rest of its ~580 rules; Mesa 22.3's
 passes and rules are summarised in notes/mesa-float-rewrites.md. The translator keeps the tree as written:
 Mesa rewrites the translation itself."""
@@ -25,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..shading.types import _swizzle, vector_size
+from ..shading.types import _Vec, _swizzle, vector_size
 from .typecheck import position
 
 RULES = (
@@ -105,8 +108,8 @@ class Algebraic(ast.NodeTransformer):
     `builtin_name(call)` is the dialect built-in or vector constructor a call names (or None); `names` the
     pipeline's names for CALLED and the vector constructors."""
 
-    def __init__(self, types, builtin_name, names):
-        self.types, self.names = types, names
+    def __init__(self, types, builtin_name, names, module_values):
+        self.types, self.names, self.module_values = types, names, module_values
         self.created = {}             # id of a node this pass made -> its type
         own = {names[stem]: stem for stem in (*CALLED, "vec2", "vec3", "vec4")}       # the replacements' calls
         self.builtin_name = lambda call: own.get(getattr(call.func, "id", None)) or builtin_name(call)
@@ -138,6 +141,7 @@ class Algebraic(ast.NodeTransformer):
 
     def visit(self, node, depth=0):
         if isinstance(node, ast.FunctionDef):
+            self.constants = self.known_constants(node)
             self.mix_pairs = self.mixes_sharing(node)
         node = super().visit(node)
         if isinstance(node, ast.expr) and hasattr(node, "end_col_offset") and depth < 8:
@@ -190,6 +194,30 @@ class Algebraic(ast.NodeTransformer):
             total = product if total is None else self.new(ast.BinOp(total, ast.Add(), product), "float", node)
         return total if name == "dot" else self.call("sqrt", [total], "float", node)
 
+    def known_constants(self, function):
+        """Names whose value is a known number, as Mesa propagates constants (do_constant_propagation,
+        do_constant_variable): the module's numbers (and vectors of one number repeated) the function reads, and
+        locals assigned once, with a literal, and never written otherwise."""
+        writes, values = {}, {}
+        for node in ast.walk(function):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(
+                node, (ast.AnnAssign, ast.AugAssign, ast.For)) else []
+            for target in targets:
+                for name in (n.id for n in ast.walk(target) if isinstance(n, ast.Name)):
+                    writes[name] = writes.get(name, 0) + 1
+                    if isinstance(node, (ast.Assign, ast.AnnAssign)) and isinstance(target, ast.Name) and \
+                            target.id == name and node.value is not None:
+                        values[name] = _constant_value(node.value, self.builtin_name, {})
+        arguments = function.args
+        local = set(writes) | {a.arg for a in arguments.args + arguments.kwonlyargs + arguments.posonlyargs}
+        constants = {name: value for name, value in values.items() if writes[name] == 1 and value is not None}
+        for node in ast.walk(function):
+            if isinstance(node, ast.Name) and node.id not in local and node.id in self.module_values:
+                value = _number(self.module_values[node.id])
+                if value is not None:
+                    constants[node.id] = value
+        return constants
+
     def mixes_sharing(self, function):
         """The (block, role, value, t) keys, per component, that two or more of the function's scalarized
         mix(x, y, t) calls share: the same x and t, or the same y and t, in one block of statements (nir_lower_flrp
@@ -220,7 +248,7 @@ class Algebraic(ast.NodeTransformer):
         """mix(x, y, t) with a float t as Mesa computes it: GLSL IR's lrp simplifications (opt_algebraic.cpp), then
         nir_lower_flrp's choice, per component, between `x + t*(y - x)` (shading/scalar.py's mix) and the exact
         `x*(1 - t) + y*t` (notes/mesa-float-rewrites.md, 1.5)."""
-        type_, constant = self.type_of(node), lambda e: _constant_value(e, self.builtin_name)
+        type_, constant = self.type_of(node), lambda e: _constant_value(e, self.builtin_name, self.constants)
         xv, yv, tv = constant(x), constant(y), constant(t)
         if tv == 0.0 or _canonical(x) == _canonical(y):
             return self.copy(x)
@@ -328,13 +356,13 @@ class Algebraic(ast.NodeTransformer):
                 return bound if _canonical(bound[pattern.id]) == _canonical(node) else None
             return {**bound, pattern.id: node}
         if isinstance(pattern, ast.Name) and pattern.id in _CONSTANTS:
-            value = _constant_value(node, self.builtin_name)
+            value = _constant_value(node, self.builtin_name, self.constants)
             if value is None or (pattern.id in bound and bound[pattern.id] != value):
                 return None
             return {**bound, pattern.id: value}
         value = _constant(pattern)
         if value is not None:
-            return bound if _constant_value(node, self.builtin_name) == value else None
+            return bound if _constant_value(node, self.builtin_name, self.constants) == value else None
         if isinstance(pattern, ast.BinOp):
             if not (isinstance(node, ast.BinOp) and type(node.op) is type(pattern.op)):
                 return None
@@ -421,6 +449,17 @@ def _is_product(node):
     return isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult)
 
 
+def _number(value):
+    """A module value as a constant: a float or int (not a bool), or a vector of one number repeated."""
+    if isinstance(value, (bool, np.bool_)):
+        return None
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        return float(value)
+    if isinstance(value, _Vec) and len(set(value._c)) == 1:
+        return float(value._c[0])
+    return None
+
+
 def _constant(pattern):
     """The number a pattern node stands for (1.0, -1.0), else None."""
     if isinstance(pattern, ast.Constant) and isinstance(pattern.value, float):
@@ -431,15 +470,18 @@ def _constant(pattern):
     return None
 
 
-def _constant_value(node, builtin_name):
-    """The value of a literal (1, 1.0, -1.0) or of a vector constructor of one literal repeated, else None."""
+def _constant_value(node, builtin_name, constants):
+    """The value of a literal (1, 1.0, -1.0), of a name in `constants`, or of a vector constructor of one such
+    value repeated, else None."""
     if isinstance(node, ast.Constant) and type(node.value) in (int, float):
         return float(node.value)
+    if isinstance(node, ast.Name):
+        return constants.get(node.id)
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
-        value = _constant_value(node.operand, builtin_name)
+        value = _constant_value(node.operand, builtin_name, constants)
         return None if value is None else -value
     if isinstance(node, ast.Call) and builtin_name(node) in ("vec2", "vec3", "vec4") and node.args:
-        values = {_constant_value(a, builtin_name) for a in node.args}
+        values = {_constant_value(a, builtin_name, constants) for a in node.args}
         if len(values) == 1 and None not in values and (len(node.args) == 1 or len(node.args) == int(
                 builtin_name(node)[-1])):
             return values.pop()

@@ -246,7 +246,8 @@ def _rewritten(function, kind, names, types, namespace, compiled):
     """The function compiled from its source with GLSL's semantics (the module docstring), in `namespace`:
     for Numba (`compiled`: uniforms passed by position, a fragment shader returning (colour, alive)), or as
     plain Python for debug mode (same file and lines, so a debugger still stops in the user's file)."""
-    tree = Algebraic(types.expression_types(function), _builtin_names(function), names).visit(source_tree(function))
+    tree = Algebraic(types.expression_types(function), _builtin_names(function), names,
+                     function.__globals__).visit(source_tree(function))
     tree = _GlslSemantics(names, types).visit(tree)
     tree = _Float32Literals(names).visit(rebalance(tree))
     if compiled:

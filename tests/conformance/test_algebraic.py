@@ -68,8 +68,8 @@ def test_every_rule_is_used_by_a_case(tmp_path):
             return super().build(template, bound, where)
 
     names = {stem: stem for stem in (*CALLED, "vec2", "vec3", "vec4")}
-    Recording(check(fragment).expression_types(module.fragment), _builtin_names(module.fragment), names).visit(
-        source_tree(module.fragment))
+    Recording(check(fragment).expression_types(module.fragment), _builtin_names(module.fragment), names,
+              module.fragment.__globals__).visit(source_tree(module.fragment))
     assert [rule.text for rule in COMPILED_RULES if id(rule.replace) not in used] == []
 
 
