@@ -16,9 +16,12 @@ mix(x, y, t) is lowered as nir_lower_flrp lowers it (per component; sharing is m
 or two scalar ones, not a vector's component and a scalar mix, where llvmpipe's choice was not found).
 
 A constant may come from the module (`GAMMA = 2.0`) or from a local assigned once with a literal: Mesa propagates
-both before it rewrites (tests/scenes/constant_folds.py: 15.7% of pixels equal without this, 100% with).
+both before it rewrites (tests/scenes/constant_folds.py: 15.7% of pixels equal without this, 100% with). Below
+the rewritten expression, a rule sees through a local assigned once from names that do not change, as NIR's
+SSA values let it (`y = sqrt(x); y * y` is `fsqrt(x) * fsqrt(x)` to NIR; tests/scenes/through_locals.py: 15.0%
+of pixels equal without this, 100% with); #1227's inner sum only through a local read once (is_used_once).
 
-Not mirrored: other values NIR sees through locals (`y = sqrt(x); y * y` is its `fsqrt(x) * fsqrt(x)`), the built-ins
+Not mirrored: locals written more than once (NIR's SSA form splits them), the built-ins
 it expands otherwise (normalize, smoothstep, refract...), and the rest of its ~580 rules; Mesa 22.3's
 passes and rules are summarised in notes/mesa-float-rewrites.md. The translator keeps the tree as written:
 Mesa rewrites the translation itself."""
@@ -80,6 +83,7 @@ RULES = (
 _VARIABLES = ("a", "b", "c", "p", "q", "r")
 _CONSTANTS = ("K", "C")
 _PRODUCTS, _NOT_PRODUCTS = ("p", "q"), ("r",)      # NIR's is_fmul and is_not_fmul (through a negation)
+_INNER_USED_ONCE = {f"{search} -> {replace}" for search, replace in RULES if search.startswith("(p ")}  # #1227
 _COMMUTATIVE = (ast.Add, ast.Mult)
 
 
@@ -110,6 +114,7 @@ class Algebraic(ast.NodeTransformer):
 
     def __init__(self, types, builtin_name, names, module_values):
         self.types, self.names, self.module_values = types, names, module_values
+        self.rule_needs_once = False
         self.created = {}             # id of a node this pass made -> its type
         own = {names[stem]: stem for stem in (*CALLED, "vec2", "vec3", "vec4")}       # the replacements' calls
         self.builtin_name = lambda call: own.get(getattr(call.func, "id", None)) or builtin_name(call)
@@ -197,7 +202,9 @@ class Algebraic(ast.NodeTransformer):
     def known_constants(self, function):
         """Names whose value is a known number, as Mesa propagates constants (do_constant_propagation,
         do_constant_variable): the module's numbers (and vectors of one number repeated) the function reads, and
-        locals assigned once, with a literal, and never written otherwise."""
+        locals assigned once, with a literal, and never written otherwise. Also the locals whose value a rule may
+        look through, as NIR's SSA values let it (self.definitions: assigned once, from names that do not change),
+        and how often each name is read (self.uses)."""
         writes, values = {}, {}
         for node in ast.walk(function):
             targets = node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(
@@ -211,6 +218,17 @@ class Algebraic(ast.NodeTransformer):
         arguments = function.args
         local = set(writes) | {a.arg for a in arguments.args + arguments.kwonlyargs + arguments.posonlyargs}
         constants = {name: value for name, value in values.items() if writes[name] == 1 and value is not None}
+        self.definitions, self.uses = {}, {}
+        for node in ast.walk(function):
+            if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load):
+                self.uses[node.id] = self.uses.get(node.id, 0) + 1
+            if isinstance(node, (ast.Assign, ast.AnnAssign)) and node.value is not None:
+                target = node.targets[0] if isinstance(node, ast.Assign) else node.target
+                if isinstance(target, ast.Name) and writes.get(target.id) == 1:
+                    self.definitions[target.id] = node.value
+        stable = lambda name: writes.get(name, 0) <= 1          # a parameter never written, a local written once
+        self.definitions = {name: value for name, value in self.definitions.items()
+                            if all(stable(n.id) and n.id != name for n in ast.walk(value) if isinstance(n, ast.Name))}
         for node in ast.walk(function):
             if isinstance(node, ast.Name) and node.id not in local and node.id in self.module_values:
                 value = _number(self.module_values[node.id])
@@ -240,9 +258,9 @@ class Algebraic(ast.NodeTransformer):
 
     def component_text(self, node, k, where):
         if self.type_of(node) == "float":
-            return _canonical(node)
+            return self.canonical(node)
         component = self.component(node, k, where)
-        return _canonical(component) if component is not None else f"{_canonical(node)}[{k}]"
+        return self.canonical(component) if component is not None else f"{self.canonical(node)}[{k}]"
 
     def mix(self, node, x, y, t):
         """mix(x, y, t) with a float t as Mesa computes it: GLSL IR's lrp simplifications (opt_algebraic.cpp), then
@@ -250,7 +268,7 @@ class Algebraic(ast.NodeTransformer):
         `x*(1 - t) + y*t` (notes/mesa-float-rewrites.md, 1.5)."""
         type_, constant = self.type_of(node), lambda e: _constant_value(e, self.builtin_name, self.constants)
         xv, yv, tv = constant(x), constant(y), constant(t)
-        if tv == 0.0 or _canonical(x) == _canonical(y):
+        if tv == 0.0 or self.canonical(x) == self.canonical(y):
             return self.copy(x)
         if tv == 1.0:
             return self.copy(y)
@@ -293,6 +311,29 @@ class Algebraic(ast.NodeTransformer):
         y_part = self.new(ast.BinOp(self.copy(y), ast.Mult(), self.copy(t)), type_, where)
         return self.new(ast.BinOp(x_part, ast.Add(), y_part), type_, where)
 
+    def is_product(self, node):
+        """NIR's is_fmul: a product, through a negation and through a local holding one."""
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            node = node.operand
+        if isinstance(node, ast.Name) and node.id in self.definitions:
+            return self.is_product(self.definitions[node.id])
+        return isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult)
+
+    def canonical(self, node, depth=0):
+        """A text two expressions of one value share: + and * operands sorted, locals by their values."""
+        if isinstance(node, ast.Name) and node.id in self.definitions and depth < 8:
+            return self.canonical(self.definitions[node.id], depth + 1)
+        if isinstance(node, ast.BinOp):
+            parts = [self.canonical(node.left, depth), self.canonical(node.right, depth)]
+            return f"({type(node.op).__name__} {' '.join(sorted(parts) if isinstance(node.op, _COMMUTATIVE) else parts)})"
+        if isinstance(node, ast.UnaryOp):
+            return f"({type(node.op).__name__} {self.canonical(node.operand, depth)})"
+        if isinstance(node, ast.Call):
+            return f"({ast.dump(node.func)} {' '.join(self.canonical(a, depth) for a in node.args)})"
+        if isinstance(node, ast.Attribute):
+            return f"({self.canonical(node.value, depth)}.{node.attr})"
+        return ast.dump(node)
+
     def cross(self, a, b, k, where):
         """Component k of cross(a, b) from the components of a and b: a.y*b.z - b.y*a.z, ... (shading/geometric.py)."""
         i, j = (k + 1) % 3, (k + 2) % 3
@@ -333,10 +374,11 @@ class Algebraic(ast.NodeTransformer):
         return None
 
     def rewrite(self, node):
-        if not self.float_typed(node):
+        if not self.float_typed(node) or isinstance(node, ast.Name):     # a local is rewritten where it is assigned
             return None
         self.matched_type = self.type_of(node)
         for rule in COMPILED_RULES:
+            self.rule_needs_once = rule.text in _INNER_USED_ONCE
             bound = self.match(rule.search, node, {})
             if bound is not None:
                 replacement = self.build(rule.replace, bound, node)
@@ -350,11 +392,18 @@ class Algebraic(ast.NodeTransformer):
         if isinstance(pattern, ast.Name) and pattern.id in _VARIABLES:
             if self.type_of(node) != self.matched_type:     # of the rewritten expression's type: a * 1.0 -> a
                 return None
-            if (pattern.id in _PRODUCTS) != _is_product(node) and pattern.id in _PRODUCTS + _NOT_PRODUCTS:
+            if (pattern.id in _PRODUCTS) != self.is_product(node) and pattern.id in _PRODUCTS + _NOT_PRODUCTS:
                 return None
             if pattern.id in bound:                         # one value (NIR: one SSA value, x*y being y*x)
-                return bound if _canonical(bound[pattern.id]) == _canonical(node) else None
+                return bound if self.canonical(bound[pattern.id]) == self.canonical(node) else None
             return {**bound, pattern.id: node}
+        if isinstance(node, ast.Name) and node.id in self.definitions and not isinstance(pattern, ast.Name) and \
+                _constant(pattern) is None:                   # a local's value, seen through it as NIR does
+            if self.type_of(node) != self.type_of(self.definitions[node.id]):
+                return None
+            if self.rule_needs_once and self.uses.get(node.id) != 1:
+                return None
+            return self.match(pattern, self.definitions[node.id], bound)
         if isinstance(pattern, ast.Name) and pattern.id in _CONSTANTS:
             value = _constant_value(node, self.builtin_name, self.constants)
             if value is None or (pattern.id in bound and bound[pattern.id] != value):
@@ -432,21 +481,7 @@ def _folded(template, bound):
     return None
 
 
-def _canonical(node):
-    """A text that two expressions of one value share: their dumps, with + and * operands sorted."""
-    if isinstance(node, ast.BinOp) and isinstance(node.op, _COMMUTATIVE):
-        return f"({type(node.op).__name__} {' '.join(sorted((_canonical(node.left), _canonical(node.right))))})"
-    if isinstance(node, ast.BinOp):
-        return f"({type(node.op).__name__} {_canonical(node.left)} {_canonical(node.right)})"
-    if isinstance(node, ast.UnaryOp):
-        return f"({type(node.op).__name__} {_canonical(node.operand)})"
-    return ast.dump(node)
 
-
-def _is_product(node):
-    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
-        node = node.operand
-    return isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult)
 
 
 def _number(value):
