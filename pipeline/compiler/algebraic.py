@@ -9,7 +9,8 @@ and is_not_fmul), `K`, `C` any constant (folded in float32 where the replacement
 matches that constant (a literal, or a vector constructor of equal literals: NIR sees a splat); `+` and `*`
 match either way round, and one variable matches one value (x*y is y*x), as in NIR. NIR sees dot, length,
 distance and cross as scalar arithmetic (nir_lower_alu_to_scalar runs first), so these are written out
-component by component where their operands allow it without repeating a call, and the rules apply inside.
+component by component where their operands allow it without repeating a call, and the rules apply inside;
+reflect, normalize and faceforward are written as their dot products, which are then written out.
 Every rule is checked against llvmpipe (tests/conformance/test_algebraic.py).
 
 mix(x, y, t) is lowered as nir_lower_flrp lowers it (per component; sharing is modelled between two vector mixes
@@ -22,7 +23,7 @@ SSA values let it (`y = sqrt(x); y * y` is `fsqrt(x) * fsqrt(x)` to NIR; tests/s
 of pixels equal without this, 100% with); #1227's inner sum only through a local read once (is_used_once).
 
 Not mirrored: locals written more than once (NIR's SSA form splits them), the built-ins
-it expands otherwise (normalize, smoothstep, refract...), and the rest of its ~580 rules; Mesa 22.3's
+it expands otherwise (smoothstep, refract...), and the rest of its ~580 rules; Mesa 22.3's
 passes and rules are summarised in notes/mesa-float-rewrites.md. The translator keeps the tree as written:
 Mesa rewrites the translation itself."""
 import ast
@@ -47,6 +48,8 @@ RULES = (
     ("a + 0.0", "a"),
     ("a * 0.0", "0.0"),
     ("a * -1.0", "-a"),
+    ("0.0 - a", "-a"),                                # GLSL IR first: so cross(vec3(0.0), v) is -0.0
+    ("a - 0.0", "a"),
     ("a - a", "0.0"),
     ("(a + b) - a", "b"),
     ("a + (b - a)", "b"),
@@ -101,8 +104,9 @@ def _parse(text):
 COMPILED_RULES = tuple(Rule(_parse(search), _parse(replace), f"{search} -> {replace}") for search, replace in RULES)
 # the built-ins the replacements call, which the rewritten code must reach under names of the pipeline's own
 CALLED = sorted({node.func.id for rule in COMPILED_RULES for node in ast.walk(rule.replace)
-                 if isinstance(node, ast.Call)} | {"sqrt", "mix"})   # sqrt, mix: the built-ins written out
+                 if isinstance(node, ast.Call)} | {"sqrt", "mix", "dot", "inversesqrt"})   # for built-ins written out
 _FLOAT_TYPES = ("float", "vec2", "vec3", "vec4")
+_TYPE, _BLOCK = "pipeline_type", "pipeline_block"     # attributes of the nodes: their types, a mix call's block
 
 
 
@@ -115,27 +119,24 @@ class Algebraic(ast.NodeTransformer):
     def __init__(self, types, builtin_name, names, module_values):
         self.types, self.names, self.module_values = types, names, module_values
         self.rule_needs_once = False
-        self.created = {}             # id of a node this pass made -> its type
         own = {names[stem]: stem for stem in (*CALLED, "vec2", "vec3", "vec4")}       # the replacements' calls
         self.builtin_name = lambda call: own.get(getattr(call.func, "id", None)) or builtin_name(call)
 
     def type_of(self, node):
-        if id(node) in self.created:
-            return self.created[id(node)]
+        if hasattr(node, _TYPE):                      # a node this pass made
+            return getattr(node, _TYPE)
         return self.types.get(position(node)) if hasattr(node, "end_col_offset") else None
 
-    def new(self, node, type_, where):
-        """A node this pass makes: of `type_`, at `where`'s place in the file (for errors and debuggers)."""
-        self.created[id(node)] = type_
+    @staticmethod
+    def new(node, type_, where):
+        """A node this pass makes: of `type_` (kept on the node, and on its copies), at `where`'s place in the
+        file (for errors and debuggers)."""
+        setattr(node, _TYPE, type_)
         return ast.copy_location(node, where)
 
-    def copy(self, node):
-        """A deep copy that keeps the types of the nodes this pass made."""
-        duplicate = deepcopy(node)
-        for original, copied in zip(ast.walk(node), ast.walk(duplicate)):
-            if id(original) in self.created:
-                self.created[id(copied)] = self.created[id(original)]
-        return duplicate
+    @staticmethod
+    def copy(node):
+        return deepcopy(node)
 
     def call(self, stem, arguments, type_, where):
         function = self.new(ast.Name(self.names[stem], ast.Load()), None, where)
@@ -179,6 +180,9 @@ class Algebraic(ast.NodeTransformer):
                 return self.call("vec3", components, "vec3", node)
         if name == "mix" and self.type_of(node.args[2]) in _FLOAT_TYPES:
             return self.mix(node, *node.args)
+        if name in ("reflect", "normalize", "faceforward") and self.type_of(node) in _FLOAT_TYPES[1:] and all(
+                self.writable(argument, node) for argument in node.args):
+            return self.geometric(name, node, *node.args)
         if name not in ("dot", "length", "distance", "cross"):
             return None
         n = vector_size(self.type_of(node.args[0]) or "float")
@@ -240,19 +244,19 @@ class Algebraic(ast.NodeTransformer):
         """The (block, role, value, t) keys, per component, that two or more of the function's scalarized
         mix(x, y, t) calls share: the same x and t, or the same y and t, in one block of statements (nir_lower_flrp
         then keeps both exact; in different branches NIR loads the same input as different values)."""
-        counts, self.mix_blocks = {}, {}
+        counts = {}
         for block, expression in _expressions_by_block(function.body):
             for node in ast.walk(expression):
                 if isinstance(node, ast.Call) and self.builtin_name(node) == "mix" and len(node.args) == 3 and \
                         self.type_of(node.args[2]) in _FLOAT_TYPES:
-                    self.mix_blocks[id(node)] = block
+                    setattr(node, _BLOCK, block)
                     for k in range(vector_size(self.type_of(node) or "float")):
                         for key in self.mix_keys(node, node.args, k):
                             counts[key] = counts.get(key, 0) + 1
         return {key for key, count in counts.items() if count > 1}
 
     def mix_keys(self, call, arguments, k):
-        block = (self.mix_blocks.get(id(call)), self.type_of(call))
+        block = (getattr(call, _BLOCK, None), self.type_of(call))
         x, y, t = (self.component_text(a, k, call) for a in arguments)
         return (block, "x", x, t), (block, "y", y, t)
 
@@ -333,6 +337,29 @@ class Algebraic(ast.NodeTransformer):
         if isinstance(node, ast.Attribute):
             return f"({self.canonical(node.value, depth)}.{node.attr})"
         return ast.dump(node)
+
+    def writable(self, node, where):
+        """Whether every component of a vector can be written out (so repeating it repeats no call)."""
+        return all(self.component(node, k, where) is not None for k in range(vector_size(self.type_of(node) or "")))
+
+    def geometric(self, name, node, *arguments):
+        """reflect, normalize and faceforward as shading/geometric.py computes them, with their dot products
+        in the open (to be written out in turn, and rewritten)."""
+        type_, copy = self.type_of(node), self.copy
+        if name == "normalize":
+            v, = arguments
+            scale = self.call("inversesqrt", [self.call("dot", [copy(v), copy(v)], "float", node)], "float", node)
+            return self.new(ast.BinOp(copy(v), ast.Mult(), scale), type_, node)
+        if name == "reflect":                                # i - (2.0 * dot(n, i)) * n
+            i, n = arguments
+            twice = self.new(ast.BinOp(self.new(ast.Constant(2.0), "float", node), ast.Mult(),
+                                       self.call("dot", [copy(n), copy(i)], "float", node)), "float", node)
+            return self.new(ast.BinOp(copy(i), ast.Sub(), self.new(ast.BinOp(twice, ast.Mult(), copy(n)), type_, node)),
+                            type_, node)
+        n, i, reference = arguments                          # n if dot(nref, i) < 0.0 else -n
+        test = self.new(ast.Compare(self.call("dot", [copy(reference), copy(i)], "float", node), [ast.Lt()],
+                                    [self.new(ast.Constant(0.0), "float", node)]), "bool", node)
+        return self.new(ast.IfExp(test, copy(n), self.new(ast.UnaryOp(ast.USub(), copy(n)), type_, node)), type_, node)
 
     def cross(self, a, b, k, where):
         """Component k of cross(a, b) from the components of a and b: a.y*b.z - b.y*a.z, ... (shading/geometric.py)."""

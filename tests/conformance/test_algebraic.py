@@ -39,8 +39,11 @@ CASES = [
     # dot, length, distance and cross written out, as NIR scalarizes them, then the rules: a common factor
     ("float", "dot(v_a, v_a.zxy)"), ("float", "dot(v_a.zxy, v_a) - v_b"), ("float", "length(vec3(v_b, v_b, v_b))"),
     ("float", "dot(v_a, vec3(0.5))"), ("vec3", "cross(v_a, v_a)"), ("vec3", "mod(v_a, cross(v_a, v_a.zxy))"),
-    ("float", "dot(v_a, u_v)"),
+    ("float", "dot(v_a, u_v)"), ("vec3", "cross(vec3(0.0), v_a)"), ("float", "0.0 - v_a.x * v_b"), ("float", "v_b - 0.0"),
     ("float", "length(v_a - u_v) + distance(v_a.xy, u_v.zy)"),
+    # reflect, normalize and faceforward through their dot products
+    ("float", "length(reflect(v_a.zxy, v_a))"), ("vec3", "reflect(v_a.zxy, v_a)"), ("vec3", "normalize(vec3(v_b, v_b, v_a.x))"),
+    ("vec3", "faceforward(v_a, v_a.zxy, v_a)"), ("float", "dot(normalize(v_a), v_a.zxy)"),
     # mix as GLSL IR simplifies it and nir_lower_flrp lowers it: exact x*(1 - t) + y*t for a constant t, for y = 1 or
     # -1, and where two mixes share x and t (or y and t); (1 - t) + y*t for x = 1; else x + t*(y - x)
     ("vec3", "mix(v_a, u_v, 0.3)"), ("float", "mix(v_b, v_a.x, 0.25)"), ("vec3", "mix(v_a, u_v, v_b)"),
