@@ -43,6 +43,9 @@ def glsl_source(vertex_shader, fragment_shader):
 
 
 def _literal(value, type_name):
+    parts = array_parts(type_name)
+    if parts is not None:                                       # a module array: float[3](0.1, 0.2, 0.7)
+        return f"{type_name}({', '.join(_literal(v, parts[0]) for v in value)})"
     if type_name == "bool":
         return "true" if value else "false"
     if type_name == "int":

@@ -274,12 +274,21 @@ def _builtin_names(function):
     return name
 
 
+def _as_glsl_constant(value):
+    """A module float, or a module array's, as the shader reads it: a float32, as GLSL's constant is (a Python float
+    would make Numba's arithmetic float64)."""
+    if type(value) is tuple:
+        return tuple(_as_glsl_constant(v) for v in value)
+    return np.float32(value) if isinstance(value, (float, np.float64)) else value
+
+
 def _namespace(function, kind, types, compiled, namespace):
     """The shader's module copied into `namespace` with the pipeline's names bound and the helpers it calls
     rewritten; returns the rewritten shader."""
     called = {helper.function for helper in types.helpers}
     helpers = {name: helper for name, helper in module_helpers(function).items() if helper in called}
-    namespace.update({k: v for k, v in function.__globals__.items() if k not in ("__name__", "__spec__", "__loader__")})
+    namespace.update({k: _as_glsl_constant(v) for k, v in function.__globals__.items()
+                      if k not in ("__name__", "__spec__", "__loader__")})
     names = _PipelineNames(namespace, [function, *helpers.values()], types.structs)
     names.bind(namespace)
     jit = numba.njit(error_model="numpy") if compiled else (lambda f: f)

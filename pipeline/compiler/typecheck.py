@@ -263,6 +263,10 @@ def _value_type(value):
         return "float"
     if isinstance(value, shading_types._Value):
         return value.glsl_name
+    if type(value) is tuple and value:                 # a module array: array(float, 3)(...), or a plain tuple
+        elements = {_value_type(v) for v in value}
+        element = elements.pop() if len(elements) == 1 else None
+        return f"{element}[{len(value)}]" if element is not None and "[" not in element else None
     return None
 
 
