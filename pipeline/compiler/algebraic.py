@@ -111,7 +111,8 @@ _TYPE, _BLOCK = "pipeline_type", "pipeline_block"     # attributes of the nodes:
 
 
 class Algebraic(ast.NodeTransformer):
-    """Applies RULES to a function's float expressions, innermost first, until none applies.
+    """Writes out the built-ins NIR scalarizes and applies RULES to a function's float expressions, innermost
+    first, until none applies.
     `types` maps an expression's position to its type in every typing of the function (None where they differ);
     `builtin_name(call)` is the dialect built-in or vector constructor a call names (or None); `names` the
     pipeline's names for CALLED and the vector constructors."""
@@ -145,28 +146,28 @@ class Algebraic(ast.NodeTransformer):
     def float_typed(self, node):
         return self.type_of(node) in _FLOAT_TYPES
 
-    def visit(self, node, depth=0):
+    def visit(self, node):
         if isinstance(node, ast.FunctionDef):
             self.constants = self.known_constants(node)
             self.mix_pairs = self.mixes_sharing(node)
-        node = super().visit(node)
+        return self.simplified(super().visit(node), 0)
+
+    def simplified(self, node, depth):
+        """The expression with a built-in written out or a rule applied, and the new parts simplified in turn
+        (exp2(log2(a) * 2.0) -> pow(a, 2.0) -> a * a), at most 8 rewrites deep."""
         if isinstance(node, ast.expr) and hasattr(node, "end_col_offset") and depth < 8:
             rewritten = self.expand(node) or self.rewrite(node)
-            if rewritten is not None:                  # its new parts may match rules in turn (exp2(log2) -> pow)
-                node = self.visit_rewritten(rewritten, depth + 1)
+            if rewritten is not None:
+                return self.children_first(rewritten, depth + 1)
         return node
 
-    def visit_rewritten(self, node, depth):
+    def children_first(self, node, depth):
         for field, value in ast.iter_fields(node):
             if isinstance(value, list):
-                setattr(node, field, [self.visit_rewritten(v, depth) if isinstance(v, ast.expr) else v for v in value])
+                setattr(node, field, [self.children_first(v, depth) if isinstance(v, ast.expr) else v for v in value])
             elif isinstance(value, ast.expr):
-                setattr(node, field, self.visit_rewritten(value, depth))
-        if hasattr(node, "end_col_offset") and depth < 8:
-            rewritten = self.expand(node) or self.rewrite(node)
-            if rewritten is not None:
-                return self.visit_rewritten(rewritten, depth + 1)
-        return node
+                setattr(node, field, self.children_first(value, depth))
+        return self.simplified(node, depth)
 
     def expand(self, node):
         """dot, length, distance and cross of vectors whose components can be written out, scalarized as NIR has

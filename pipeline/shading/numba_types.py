@@ -322,13 +322,18 @@ def _dyn_index(context, builder, elems, elty, idx, idxty):
     return builder.load(ptr)
 
 
-@lower_builtin(operator.getitem, VecType, types.Integer)
-def _lower_vec_getitem(context, builder, sig, args):
-    vt, it = sig.args
-    elems = [builder.extract_value(args[0], k) for k in range(vt.n)]
-    if isinstance(args[1], ir.Constant):
-        return elems[args[1].constant]
-    return _dyn_index(context, builder, elems, _FLT, args[1], it)
+def _register_component_index(vector_type, element):
+    """v[i] of a vector type whose components are LLVM values of type `element`."""
+    @lower_builtin(operator.getitem, vector_type, types.Integer)
+    def _lower(context, builder, sig, args):
+        vt, it = sig.args
+        elements = [builder.extract_value(args[0], k) for k in range(vt.n)]
+        if isinstance(args[1], ir.Constant):
+            return elements[args[1].constant]
+        return _dyn_index(context, builder, elements, element, args[1], it)
+
+
+_register_component_index(VecType, _FLT)
 
 
 @lower_builtin(operator.getitem, MatType, types.Integer)
@@ -533,13 +538,7 @@ for _n in (2, 3, 4):
 _register_swizzles(BVecType, types.boolean, BVEC_T)
 
 
-@lower_builtin(operator.getitem, BVecType, types.Integer)
-def _lower_bvec_getitem(context, builder, sig, args):
-    bt, it = sig.args
-    elems = [builder.extract_value(args[0], k) for k in range(bt.n)]
-    if isinstance(args[1], ir.Constant):
-        return elems[args[1].constant]
-    return _dyn_index(context, builder, elems, ir.IntType(1), args[1], it)
+_register_component_index(BVecType, ir.IntType(1))
 
 
 @unbox(BVecType)
@@ -613,13 +612,7 @@ for _n in (2, 3, 4):
 _register_swizzles(IntVecType, types.int64, lambda t: IVEC_T if t.signed else UVEC_T)
 
 
-@lower_builtin(operator.getitem, IntVecType, types.Integer)
-def _lower_int_vector_getitem(context, builder, sig, args):
-    vector_type, index_type = sig.args
-    elements = [builder.extract_value(args[0], k) for k in range(vector_type.n)]
-    if isinstance(args[1], ir.Constant):
-        return elements[args[1].constant]
-    return _dyn_index(context, builder, elements, ir.IntType(64), args[1], index_type)
+_register_component_index(IntVecType, ir.IntType(64))
 
 
 _INTEGER_OPERATORS = {operator.add: "+", operator.sub: "-", operator.mul: "*", operator.floordiv: "//",

@@ -474,27 +474,6 @@ class _IntVec(_Value):
         function = (_UNSIGNED_OPERATORS if result_type.component == "uint" else _SIGNED_OPERATORS)[symbol]
         return result_type._make(function(a, b) for a, b in zip(left, right))
 
-    def __add__(self, o): return self._operation(o, "+")
-    def __radd__(self, o): return self._operation(o, "+", True)
-    def __sub__(self, o): return self._operation(o, "-")
-    def __rsub__(self, o): return self._operation(o, "-", True)
-    def __mul__(self, o): return self._operation(o, "*")
-    def __rmul__(self, o): return self._operation(o, "*", True)
-    def __floordiv__(self, o): return self._operation(o, "//")
-    def __rfloordiv__(self, o): return self._operation(o, "//", True)
-    def __mod__(self, o): return self._operation(o, "%")
-    def __rmod__(self, o): return self._operation(o, "%", True)
-    def __lshift__(self, o): return self._operation(o, "<<")
-    def __rlshift__(self, o): return self._operation(o, "<<", True)
-    def __rshift__(self, o): return self._operation(o, ">>")
-    def __rrshift__(self, o): return self._operation(o, ">>", True)
-    def __and__(self, o): return self._operation(o, "&")
-    def __rand__(self, o): return self._operation(o, "&", True)
-    def __or__(self, o): return self._operation(o, "|")
-    def __ror__(self, o): return self._operation(o, "|", True)
-    def __xor__(self, o): return self._operation(o, "^")
-    def __rxor__(self, o): return self._operation(o, "^", True)
-
     def __truediv__(self, o):
         raise TypeError(f"{self.glsl_name} / {_pyname(o)}: Python and GLSL disagree on /; write // for GLSL's "
                         "integer division")
@@ -507,6 +486,12 @@ class _IntVec(_Value):
     def __invert__(self):
         wrap = integer.uint_wrap if self.component == "uint" else int
         return self._make(wrap(~c) for c in self._c)
+
+
+for _method, _symbol in (("add", "+"), ("sub", "-"), ("mul", "*"), ("floordiv", "//"), ("mod", "%"), ("lshift", "<<"),
+                         ("rshift", ">>"), ("and", "&"), ("or", "|"), ("xor", "^")):
+    setattr(_IntVec, f"__{_method}__", lambda self, other, symbol=_symbol: self._operation(other, symbol))
+    setattr(_IntVec, f"__r{_method}__", lambda self, other, symbol=_symbol: self._operation(other, symbol, True))
 
 
 class ivec2(_IntVec, components=2):
