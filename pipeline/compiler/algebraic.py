@@ -107,6 +107,11 @@ CALLED = sorted({node.func.id for rule in COMPILED_RULES for node in ast.walk(ru
                  if isinstance(node, ast.Call)} | {"sqrt", "mix", "dot", "inversesqrt"})   # for built-ins written out
 _FLOAT_TYPES = ("float", "vec2", "vec3", "vec4")
 _TYPE, _BLOCK = "pipeline_type", "pipeline_block"     # attributes of the nodes: their types, a mix call's block
+# GLSL IR runs before NIR: its `0 - a -> -a` sees the zeros of the source and of its own rules (x - x of one
+# expression written twice; cross(vec3(0.0), v) is -0.0), not those only NIR finds (x*y - y*x, equal only to its
+# commutative value numbering: cross(v, v)); NIR folds those as constants (0.0 - 0.0 is +0.0). Measured.
+_NIR = "pipeline_nir_constant"
+_GLSL_IR_ONLY = {"0.0 - a -> -a"}
 
 
 
@@ -405,15 +410,41 @@ class Algebraic(ast.NodeTransformer):
         if not self.float_typed(node) or isinstance(node, ast.Name):     # a local is rewritten where it is assigned
             return None
         self.matched_type = self.type_of(node)
+        from_nir = any(getattr(n, _NIR, False) for n in ast.walk(node))
+        folded = self.folded_nir_constants(node) if from_nir else None
+        if folded is not None:
+            return folded
         for rule in COMPILED_RULES:
+            if rule.text in _GLSL_IR_ONLY and from_nir:
+                continue
             self.rule_needs_once = rule.text in _INNER_USED_ONCE
             bound = self.match(rule.search, node, {})
             if bound is not None:
                 replacement = self.build(rule.replace, bound, node)
                 if isinstance(replacement, ast.Constant) and self.type_of(node) != "float":   # a * 0.0 of a vec3
                     replacement = self.call(self.type_of(node), [replacement], self.type_of(node), node)
+                nir_only = rule.text == "a - a -> 0.0" and ast.dump(node.left) != ast.dump(node.right)
+                if from_nir or nir_only:
+                    for part in ast.walk(replacement):
+                        if isinstance(part, (ast.Constant, ast.Call)):
+                            setattr(part, _NIR, True)
                 return replacement
         return None
+
+    def folded_nir_constants(self, node):
+        """`x op y` of two constants one of which only NIR knows, folded in float32 as nir_opt_constant_folding
+        does (before nir_opt_algebraic sees it again)."""
+        if not isinstance(node, ast.BinOp) or type(node.op) not in _FOLD:
+            return None
+        values = [_constant_value(side, self.builtin_name, {}) for side in (node.left, node.right)]
+        if None in values:
+            return None
+        constant = self.new(ast.Constant(float(_FOLD[type(node.op)](*map(np.float32, values)))), "float", node)
+        setattr(constant, _NIR, True)
+        if self.type_of(node) != "float":
+            constant = self.call(self.type_of(node), [constant], self.type_of(node), node)
+            setattr(constant, _NIR, True)
+        return constant
 
     def match(self, pattern, node, bound):
         """The variables bound by matching `pattern` at `node`, or None."""

@@ -40,6 +40,9 @@ CASES = [
     ("float", "dot(v_a, v_a.zxy)"), ("float", "dot(v_a.zxy, v_a) - v_b"), ("float", "length(vec3(v_b, v_b, v_b))"),
     ("float", "dot(v_a, vec3(0.5))"), ("vec3", "cross(v_a, v_a)"), ("vec3", "mod(v_a, cross(v_a, v_a.zxy))"),
     ("float", "dot(v_a, u_v)"), ("vec3", "cross(vec3(0.0), v_a)"), ("float", "0.0 - v_a.x * v_b"), ("float", "v_b - 0.0"),
+    # zeros GLSL IR sees (then 0 - a is -a: -0.0) and zeros only NIR finds (folded: +0.0)
+    ("vec3", "cross(cross(u_v, u_v).yzx, v_a)"), ("vec3", "cross((u_v - u_v), v_a)"),
+    ("float", "(v_a.x - v_a.x) - (v_b - v_b)"),
     ("float", "length(v_a - u_v) + distance(v_a.xy, u_v.zy)"),
     # reflect, normalize and faceforward through their dot products
     ("float", "length(reflect(v_a.zxy, v_a))"), ("vec3", "reflect(v_a.zxy, v_a)"), ("vec3", "normalize(vec3(v_b, v_b, v_a.x))"),
