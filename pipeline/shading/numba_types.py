@@ -1,7 +1,8 @@
 """The dialect's value types in Numba nopython mode: vec2-4 / mat2-4 are structs of float32, ivec2-4 /
-uvec2-4 of int64 (holding 32-bit values, as a scalar int does), bvec2-4 of booleans (all kept in registers); typing, data models, boxing, constructors, swizzles, indexing and operators are
-lowered straight to LLVM IR in the same operation order as the Python classes of
-pipeline.shading.types (so the two modes agree bit for bit)."""
+uvec2-4 of int64 (holding 32-bit values, as a scalar int does), bvec2-4 of booleans (all kept in registers);
+typing, data models, boxing, constructors, swizzles, indexing and operators are lowered straight to LLVM IR
+in the same operation order as the Python classes of pipeline.shading.types (so the two modes agree bit for
+bit)."""
 import operator
 
 from llvmlite import ir
@@ -58,26 +59,17 @@ class IntVecType(types.Type):
         super().__init__(name=f"{'i' if signed else 'u'}vec{n}")
 
 
-@register_model(IntVecType)
-class _IntStruct(models.StructModel):
+# each value type is a struct of its components (float32, int64 or boolean), kept in registers
+COMPONENT = {VecType: types.float32, MatType: types.float32, IntVecType: types.int64, BVecType: types.boolean}
+
+
+class _Components(models.StructModel):
     def __init__(self, dmm, fe_type):
-        super().__init__(dmm, fe_type, [(f"c{i}", types.int64) for i in range(fe_type.size)])
+        super().__init__(dmm, fe_type, [(f"c{i}", COMPONENT[type(fe_type)]) for i in range(fe_type.size)])
 
 
-@register_model(BVecType)
-class _BoolStruct(models.StructModel):
-    def __init__(self, dmm, fe_type):
-        super().__init__(dmm, fe_type, [(f"c{i}", types.boolean) for i in range(fe_type.size)])
-
-
-class _F32Struct(models.StructModel):
-    def __init__(self, dmm, fe_type):
-        members = [(f"c{i}", types.float32) for i in range(fe_type.size)]
-        super().__init__(dmm, fe_type, members)
-
-
-register_model(VecType)(_F32Struct)
-register_model(MatType)(_F32Struct)
+for _type in COMPONENT:
+    register_model(_type)(_Components)
 
 VEC_T = {n: VecType(n) for n in (2, 3, 4)}
 MAT_T = {n: MatType(n) for n in (2, 3, 4)}
@@ -115,8 +107,10 @@ def _tname(t):
 
 # --- boxing / unboxing (so tests and uniforms can pass values in and out) ---
 
-def _make_unbox(nbt, component=types.float32):
-    @unbox(type(nbt))
+def _make_unbox(value_type):
+    component = COMPONENT[value_type]
+
+    @unbox(value_type)
     def _unbox(typ, obj, c):
         tupty = types.UniTuple(component, typ.size)
         tobj = c.pyapi.object_getattr_string(obj, "_c")
@@ -127,7 +121,7 @@ def _make_unbox(nbt, component=types.float32):
                     [c.builder.extract_value(arr, i) for i in range(typ.size)])
         return NativeValue(val, is_error=native.is_error)
 
-    @box(type(nbt))
+    @box(value_type)
     def _box(typ, val, c):
         tupty = types.UniTuple(component, typ.size)
         tup = c.context.make_tuple(c.builder, tupty,
@@ -140,9 +134,8 @@ def _make_unbox(nbt, component=types.float32):
         return res
 
 
-_make_unbox(VEC_T[2])
-_make_unbox(MAT_T[2])
-_make_unbox(IVEC_T[2], types.int64)
+for _type in COMPONENT:
+    _make_unbox(_type)
 
 # ---------------------------------------------------------------------------
 # Numba lowering helpers
@@ -169,10 +162,8 @@ def _comps(context, builder, ty, val):
 
 def _scalars(builder, ty, val):
     """(Numba type, LLVM value) of each component of a constructor argument."""
-    if isinstance(ty, (VecType, MatType, BVecType, IntVecType)):
-        component = {VecType: types.float32, MatType: types.float32, BVecType: types.boolean,
-                     IntVecType: types.int64}[type(ty)]
-        return [(component, builder.extract_value(val, i)) for i in range(ty.size)]
+    if type(ty) in COMPONENT:
+        return [(COMPONENT[type(ty)], builder.extract_value(val, i)) for i in range(ty.size)]
     return [(ty, val)]
 
 
@@ -184,8 +175,7 @@ _FLT = ir.FloatType()
 @lower_constant(IntVecType)
 def _lower_constant(context, builder, ty, value):
     """A vector or matrix the shader reads from its module (`TINT = vec3(0.9, 0.6, 0.3)`): a constant."""
-    component = types.int64 if isinstance(ty, IntVecType) else types.float32
-    return _pack(context, builder, ty, [context.get_constant(component, c) for c in value._c])
+    return _pack(context, builder, ty, [context.get_constant(COMPONENT[type(ty)], c) for c in value._c])
 
 # --- constructors ---
 
@@ -539,28 +529,6 @@ _register_swizzles(BVecType, types.boolean, BVEC_T)
 
 
 _register_component_index(BVecType, ir.IntType(1))
-
-
-@unbox(BVecType)
-def _unbox_bvec(typ, obj, c):
-    tuple_type = types.UniTuple(types.boolean, typ.size)
-    components = c.pyapi.object_getattr_string(obj, "_c")
-    native = c.unbox(tuple_type, components)
-    c.pyapi.decref(components)
-    value = _pack(c.context, c.builder, typ, [c.builder.extract_value(native.value, i) for i in range(typ.size)])
-    return NativeValue(value, is_error=native.is_error)
-
-
-@box(BVecType)
-def _box_bvec(typ, val, c):
-    tuple_type = types.UniTuple(types.boolean, typ.size)
-    native = c.context.make_tuple(c.builder, tuple_type, [c.builder.extract_value(val, i) for i in range(typ.size)])
-    components = c.box(tuple_type, native)
-    cls = c.pyapi.unserialize(c.pyapi.serialize_object(typ.pycls))
-    result = c.pyapi.call(cls, components)
-    c.pyapi.decref(components)
-    c.pyapi.decref(cls)
-    return result
 
 
 # --- ivec2-4 and uvec2-4: constructors, swizzles, indexing, GLSL's integer operators ---

@@ -191,14 +191,15 @@ _CONVERSIONS = {
 
 class _Vec(_Value):
     __slots__ = ()
+    component = "float"
 
     def __init__(self, *args):
+        """GLSL 5.4.2: one scalar broadcast, or the arguments' components in order (enough of them, the extra
+        ones of the last dropped), each converted to the vector's component type; bvecs and ivecs too."""
         n = self.size
         plan = _ctor_plan(self.glsl_name, n, False, [_pydesc(a) for a in args])
-        if plan == "broadcast":
-            self._c = (_f32(args[0]),) * n
-            return
-        self._c = tuple(_flatten(args)[:n])
+        components = _flatten(args, self.component)
+        self._c = tuple(components * n if plan == "broadcast" else components[:n])
 
     def __getattr__(self, name):
         idx = _swizzle(name, self.size)
@@ -389,17 +390,10 @@ class _BVec(_Value):
     """bvec2-4: vectors of bools (GLSL 4.1.5), made by the constructors and the vector relational built-ins
     (lessThan, equal, ...), read by any(), all(), swizzles and indexing; no arithmetic."""
     __slots__ = ()
+    component = "bool"
 
-    def __init__(self, *args):
-        n = self.size
-        plan = _ctor_plan(self.glsl_name, n, False, [_pydesc(a) for a in args])
-        if plan == "broadcast":
-            self._c = (bool(args[0]),) * n
-            return
-        self._c = tuple(_flatten(args, "bool")[:n])
-
-    __getattr__, __getitem__, __len__, __iter__ = (_Vec.__getattr__, _Vec.__getitem__, _Vec.__len__,
-                                                   _Vec.__iter__)     # swizzles and components, as vecs have
+    __init__, __getattr__, __getitem__, __len__, __iter__ = (_Vec.__init__, _Vec.__getattr__, _Vec.__getitem__,
+                                                             _Vec.__len__, _Vec.__iter__)   # as vecs have
 
     def __bool__(self):
         raise TypeError(f"a {self.glsl_name} is not a condition: use any() or all()")
@@ -442,14 +436,8 @@ class _IntVec(_Value):
     __slots__ = ()
     component = "int"
 
-    def __init__(self, *args):
-        n = self.size
-        plan = _ctor_plan(self.glsl_name, n, False, [_pydesc(a) for a in args])
-        components = _flatten(args, self.component)
-        self._c = tuple(components * n if plan == "broadcast" else components[:n])
-
-    __getattr__, __getitem__, __len__, __iter__ = (_Vec.__getattr__, _Vec.__getitem__, _Vec.__len__,
-                                                   _Vec.__iter__)
+    __init__, __getattr__, __getitem__, __len__, __iter__ = (_Vec.__init__, _Vec.__getattr__, _Vec.__getitem__,
+                                                             _Vec.__len__, _Vec.__iter__)
 
     def __repr__(self):
         return f"{self.glsl_name}({', '.join(str(int(c)) for c in self._c)})"

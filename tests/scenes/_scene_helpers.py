@@ -34,6 +34,15 @@ def framebuffer(ctx, size, depth_buffer=False, clear=(0.0, 0.0, 0.0, 0.0), enabl
     return fbo
 
 
+# Two triangles covering the viewport: `in_pos` rows ("2f")
+FULL_SCREEN = np.array([(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)], "f4")
+
+
+def draw_full_screen(ctx, prog):
+    """prog (its position attribute `in_pos: vec2`) over the whole viewport."""
+    ctx.vertex_array(prog, [(ctx.buffer(FULL_SCREEN.tobytes()), "2f", "in_pos")]).render()
+
+
 # ---------------------------------------------------------------- the library `color` shader
 
 def color_program(ctx, mvp=np.identity(4)):

@@ -7,7 +7,7 @@ import numpy as np
 from pipeline.glsl import *
 from pipeline.tools.scene import program_pair
 
-from _scene_helpers import framebuffer
+from _scene_helpers import draw_full_screen, framebuffer
 
 SIZE = (64, 32)
 
@@ -34,9 +34,8 @@ def fragment(v_bits: ivec2, v_uv: vec2, *, u_tiny: float, u_small: float) -> vec
 
 def render(ctx):
     fbo = framebuffer(ctx, SIZE, depth_buffer=False)
-    quad = np.array([(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)], "f4")
     prog = program_pair(ctx, python=(vertex, fragment))
     prog["u_tiny"].value = float(np.float32(3e-39))
     prog["u_small"].value = float(np.float32(2e-30))
-    ctx.vertex_array(prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")]).render()
+    draw_full_screen(ctx, prog)
     return fbo

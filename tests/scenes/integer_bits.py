@@ -3,12 +3,10 @@ shifts both ways, shift counts of 32 and more, which use their low 5 bits, `~`, 
 float (floatBitsToInt) and a float made from bits (intBitsToFloat), isnan and isinf, int // and % with
 negative operands, and abs, sign, min, max and clamp on ints. Each output byte is a whole number over
 255, so every bit of the ints shows. One Python source: OpenGL draws its translation."""
-import numpy as np
-
 from pipeline.glsl import *
 from pipeline.tools.scene import program_pair
 
-from _scene_helpers import framebuffer
+from _scene_helpers import draw_full_screen, framebuffer
 
 SIZE = (64, 48)
 MANTISSA = 0x007FFFFF
@@ -45,7 +43,6 @@ def fragment(v_uv: vec2, gl_FragCoord: vec4) -> vec4:
 
 def render(ctx):
     fbo = framebuffer(ctx, SIZE)
-    quad = np.array([(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)], "f4")
     prog = program_pair(ctx, python=(vertex, fragment))
-    ctx.vertex_array(prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")]).render()
+    draw_full_screen(ctx, prog)
     return fbo

@@ -11,7 +11,7 @@ import numpy as np
 from pipeline.glsl import *
 from pipeline.tools.scene import program_pair
 
-from _scene_helpers import framebuffer
+from _scene_helpers import FULL_SCREEN, framebuffer
 
 SIZE = (64, 48)
 
@@ -126,7 +126,6 @@ void main() {
 
 def render(ctx):
     fbo = framebuffer(ctx, SIZE)
-    quad = np.array([(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)], "f4")
     ids = np.array([3, 4000000000, 17, 3, 17, 2147483648], "u4")
     cells = np.array([(-5, 2), (7, -1), (0, 0), (-5, 2), (0, 0), (2147483647, -2147483648)], "i4")
     prog = program_pair(ctx, python=(vertex, fragment), glsl=(VERTEX_GLSL, FRAGMENT_GLSL))
@@ -135,6 +134,6 @@ def render(ctx):
     prog["u_mask"].value = (0x7FFFFF, 0x3FF)
     prog["u_flags"].value = (False, True, True)
     prog["u_steps"].value = [(3, -9), (-100, 5)]
-    ctx.vertex_array(prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos"), (ctx.buffer(ids.tobytes()), "u", "in_id"),
+    ctx.vertex_array(prog, [(ctx.buffer(FULL_SCREEN.tobytes()), "2f", "in_pos"), (ctx.buffer(ids.tobytes()), "u", "in_id"),
                             (ctx.buffer(cells.tobytes()), "2i", "in_cell")]).render()
     return fbo

@@ -2,12 +2,10 @@
 float32, not as Python's float64), and arrays, one of floats written as a plain tuple and one of vec2s made with
 array(vec2, 3), indexed by a loop variable and by a computed index. One Python source: OpenGL draws its
 translation, where each constant is written out."""
-import numpy as np
-
 from pipeline.glsl import *
 from pipeline.tools.scene import program_pair
 
-from _scene_helpers import framebuffer
+from _scene_helpers import draw_full_screen, framebuffer
 
 SIZE = (64, 48)
 TENTH = 0.1
@@ -31,7 +29,6 @@ def fragment(v_uv: vec2, gl_FragCoord: vec4) -> vec4:
 
 def render(ctx):
     fbo = framebuffer(ctx, SIZE)
-    quad = np.array([(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)], "f4")
     prog = program_pair(ctx, python=(vertex, fragment))
-    ctx.vertex_array(prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")]).render()
+    draw_full_screen(ctx, prog)
     return fbo
