@@ -12,11 +12,14 @@ from .compiler.errors import ShaderCompileError
 # one Python source for both pipelines: its GLSL translation
 from .compiler.glsl_writer import glsl_source
 # moderngl's constants
-from .api.constants import (BLEND, CULL_FACE, DEPTH_TEST, LINE_LOOP, LINE_STRIP, LINES, NOTHING, POINTS,
-                            PROGRAM_POINT_SIZE, RASTERIZER_DISCARD, TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES)
+from .api.constants import (BLEND, CULL_FACE, DEPTH_TEST, LINE_LOOP, LINE_STRIP, LINEAR, LINEAR_MIPMAP_LINEAR,
+                            LINEAR_MIPMAP_NEAREST, LINES, NEAREST, NEAREST_MIPMAP_LINEAR, NEAREST_MIPMAP_NEAREST,
+                            NOTHING, POINTS, PROGRAM_POINT_SIZE, RASTERIZER_DISCARD, TRIANGLE_FAN, TRIANGLE_STRIP,
+                            TRIANGLES)
 # how many threads the stage loops use
 from .kernels.jit import threads
 
 __all__ = ["create_context", "Context", "Error", "ShaderCompileError", "glsl_source", "threads", "NOTHING", "BLEND", "DEPTH_TEST",
            "CULL_FACE", "RASTERIZER_DISCARD", "PROGRAM_POINT_SIZE", "POINTS", "LINES", "LINE_LOOP", "LINE_STRIP",
-           "TRIANGLES", "TRIANGLE_STRIP", "TRIANGLE_FAN"]
+           "TRIANGLES", "TRIANGLE_STRIP", "TRIANGLE_FAN", "NEAREST", "LINEAR", "NEAREST_MIPMAP_NEAREST",
+           "LINEAR_MIPMAP_NEAREST", "NEAREST_MIPMAP_LINEAR", "LINEAR_MIPMAP_LINEAR"]

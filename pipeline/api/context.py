@@ -8,11 +8,13 @@ from ..geometry.vertex_fetch import DrawError
 from ..state import PipelineState
 from . import constants
 from .buffer import Buffer
-from .constants import CULL_FACE, DEPTH_TEST, NOTHING, RASTERIZER_DISCARD
+from .constants import CULL_FACE, DEPTH_TEST, MAX_TEXTURE_UNITS, NOTHING, RASTERIZER_DISCARD
 from .errors import Error
 from .framebuffer import Framebuffer
 from .program import Program
 from .renderbuffer import Renderbuffer
+from .sampler import Sampler
+from .texture import Texture
 from .vertex_array import VertexArray, detect_format
 
 _CULL_FACES = {"back": culling.CULL_BACK, "front": culling.CULL_FRONT,
@@ -34,6 +36,8 @@ class Context:
         self.info = {"GL_RENDERER": "pipeline emulator (CPU, Numba)", "GL_VENDOR": "pipeline",
                      "GL_VERSION": "3.3 emulated"}
         self.version_code = 330
+        self._textures = {}     # texture unit -> the Texture bound to it (texture.use)
+        self._samplers = {}     # texture unit -> the Sampler bound to it (sampler.use), overriding its state
 
     # -- state
     def enable(self, flags):
@@ -105,6 +109,41 @@ class Context:
         return Framebuffer(self, [self.renderbuffer(size, components, samples=samples, dtype=dtype)],
                            self.depth_renderbuffer(size, samples=samples))
 
+    def texture(self, size, components, data=None, *, samples=0, alignment=1, dtype="f1", internal_format=None,
+                renderbuffer=False):
+        if internal_format is not None or renderbuffer:
+            raise Error("texture: internal_format and renderbuffer are not supported by the emulator")
+        return Texture(self, size, components, data, samples, alignment, dtype)
+
+    def sampler(self, repeat_x=True, repeat_y=True, repeat_z=True, filter=None, anisotropy=1.0, compare_func="?",
+                border_color=None, min_lod=-1000.0, max_lod=1000.0, texture=None):
+        return Sampler(self, repeat_x, repeat_y, repeat_z, filter, anisotropy, compare_func, border_color, min_lod,
+                       max_lod, texture)
+
+    def clear_samplers(self, start=0, end=-1):
+        """Unbinds the samplers of units start to end - 1 (end -1: to the last unit)."""
+        end = MAX_TEXTURE_UNITS if end == -1 else end
+        for unit in [u for u in self._samplers if start <= u < end]:
+            del self._samplers[unit]
+
+    def _bind_texture(self, unit, texture):
+        self._textures[check_unit(unit, "texture.use")] = texture
+
+    def _bind_sampler(self, unit, sampler):
+        unit = check_unit(unit, "sampler.use")
+        if sampler is None:
+            self._samplers.pop(unit, None)
+        else:
+            self._samplers[unit] = sampler
+
+    def _unbind_texture(self, texture):         # GL unbinds a deleted texture from every unit
+        for unit in [u for u, t in self._textures.items() if t is texture]:
+            del self._textures[unit]
+
+    def _unbind_sampler(self, sampler):
+        for unit in [u for u, s in self._samplers.items() if s is sampler]:
+            del self._samplers[unit]
+
     def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, *, viewport=None, color=None):
         self.fbo.clear(red, green, blue, alpha, depth, viewport=viewport, color=color)
 
@@ -139,7 +178,7 @@ class Context:
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
         program = vao.program
         try:
-            arguments = (program._kernels, vao._plan(mode, vertices, first, instances), program._uniform_arrays,
+            arguments = (program._kernels, vao._plan(mode, vertices, first, instances), program._draw_uniforms(),
                          fbo.color_attachments[0].packed, depth, state)
             if self.stage_times is None:
                 draw_triangles(*arguments)
@@ -156,6 +195,12 @@ def create_context(debug=False, stage_timing=False):
     return Context(debug=debug, stage_timing=stage_timing)
 
 
-# moderngl 5.9+ has the constants on the context too: ctx.TRIANGLES, ctx.DEPTH_TEST
-for _name in constants.FLAGS + constants.MODES:
+def check_unit(unit, what):
+    if not isinstance(unit, (int, np.integer)) or not 0 <= unit < MAX_TEXTURE_UNITS:
+        raise Error(f"{what}: texture unit {unit!r} is not one of 0 to {MAX_TEXTURE_UNITS - 1}")
+    return int(unit)
+
+
+# moderngl 5.9+ has the constants on the context too: ctx.TRIANGLES, ctx.DEPTH_TEST, ctx.LINEAR
+for _name in constants.FLAGS + constants.MODES + constants.FILTERS:
     setattr(Context, _name, getattr(constants, _name))

@@ -6,6 +6,9 @@ from ..compiler.kernel_module import compile_program
 from ..shading.types import array_parts, component_type, size
 from ..compiler.link import link
 from ..kernels import fragment_loop
+from ..sampling.binding import UnitBindings
+from ..shading.types import SAMPLERS
+from .constants import MAX_TEXTURE_UNITS
 from .errors import Error, as_bytes
 
 
@@ -76,6 +79,9 @@ class Uniform(_Member):
                         f"got {len(values)}")
         if not np.issubdtype(self._storage.dtype, np.floating) and not np.all(values == np.round(values)):
             raise Error(f"uniform {self.name!r} is {self._variable.type}: got non-integer values")
+        if self._variable.type in SAMPLERS and not np.all((values >= 0) & (values < MAX_TEXTURE_UNITS)):
+            raise Error(f"uniform {self.name!r} is a {self._variable.type}: its value is a texture unit, 0 to "
+                        f"{MAX_TEXTURE_UNITS - 1}, not {value!r}")
         words = self._words
         limits = np.iinfo(words.dtype) if words.dtype != np.float32 else None
         if limits is not None and self._component != "bool" and not np.all((values >= limits.min) & (values <= limits.max)):
@@ -103,6 +109,10 @@ class Program:
         # what the stage loops take: each shader's uniform arrays, in its order (kernels.interface)
         self._uniform_arrays = tuple(tuple(self._uniform_storage[v.name] for v in shader.uniforms)
                                      for shader in (linked.vertex, linked.fragment))
+        # the sampler uniforms, (stage, index among the stage's uniforms, variable): at a draw each reads its unit
+        self._sampler_uniforms = [(stage, i, v) for stage, shader in enumerate((linked.vertex, linked.fragment))
+                                  for i, v in enumerate(shader.uniforms) if v.type in SAMPLERS]
+        self._bindings = UnitBindings()
         self._members = {}
         for name, v in linked.uniforms.items():      # a struct uniform's members are uniforms of their own (GL)
             for leaf, type_name, offset in v.leaves:
@@ -114,6 +124,20 @@ class Program:
         self._attributes = {v.name: v for v in linked.vertex.attributes}
         for location, v in enumerate(linked.vertex.attributes):
             self._members[v.name] = Attribute(v.name, v, location)
+
+    def _draw_uniforms(self):
+        """What the stage loops take at a draw: each shader's uniform arrays, a sampler's replaced by the view of
+        the texture on its unit (sampling.binding)."""
+        if not self._sampler_uniforms:
+            return self._uniform_arrays
+        stages = [list(arrays) for arrays in self._uniform_arrays]
+        builtins = self._kernels[fragment_loop.DRAW].builtins
+        for stage, i, variable in self._sampler_uniforms:
+            unit = int(self._uniform_storage[variable.name][0])
+            view, state = self._bindings.view(self.ctx, unit, variable.type, variable.name)
+            _refuse_what_is_not_emulated(variable.name, unit, state, stage, builtins)
+            stages[stage][i] = view
+        return tuple(tuple(arrays) for arrays in stages)
 
     def __getitem__(self, name):
         try:
@@ -136,3 +160,22 @@ class Program:
 
     def release(self):
         pass
+
+
+def _refuse_what_is_not_emulated(name, unit, state, stage, builtins):
+    """Lookups whose result llvmpipe makes from several pixels at once, which the emulator does not do yet:
+    texture() in a fragment shader needs its level of detail from the derivatives of a 2x2 quad, and with
+    different min and mag filters llvmpipe chooses the filter for a group of 8 pixels (or vertices) together
+    (notes/llvmpipe-sampling-soa.md, section 4)."""
+    lod_lookups = ("textureLod",) + (("texture",) if stage == 1 else ())
+    used = [f for f in lod_lookups if f in builtins[stage]]
+    if not used or state.constant:
+        return
+    if state.image_filters_differ:
+        raise Error(f"render: uniform {name!r} (unit {unit}): {used[0]}() with different min and mag filters "
+                    f"{state.filter}: llvmpipe chooses between them for a group of 8 pixels at once, which the "
+                    "emulator does not reproduce yet (give the min and mag filter the same image filter)")
+    if stage == 1 and "texture" in used and state.mipmapped:
+        raise Error(f"render: uniform {name!r} (unit {unit}): texture() in a fragment shader with mipmap filter "
+                    f"{state.filter} needs its level of detail from derivatives, which the emulator does not "
+                    "compute yet (use textureLod, or a filter without mipmaps)")

@@ -10,15 +10,16 @@ A signature is a tuple of parameter patterns and a result pattern:
   "V"  vec2, vec3 or vec4, the same wherever V appears ("outer": the square matrix of V's size)
   "IV", "UV"  an ivec or a uvec of 2 to 4 components, the same wherever it appears
   "B"  bvec2, bvec3 or bvec4, the same wherever B appears
-A result may also be "BV" (the bvec of the call's vector size) and "IT", "UT", "TI", "TU" (int, uint and float
-types of the size of T, I or U: floatBitsToInt(vec3) is an ivec3). An int or uint argument (scalar or vector)
+  "S2"  gsampler2D: sampler2D, isampler2D or usampler2D; "v2", "v4", "iv2" those vectors
+A result may also be "BV" (the bvec of the call's vector size), "IT", "UT", "TI", "TU" (int, uint and float
+types of the size of T, I or U: floatBitsToInt(vec3) is an ivec3) and "G4" (what the sampler S2 gives: gvec4). An int or uint argument (scalar or vector)
 where a float type is expected is converted (GLSL 3.30 sections 4.1.10 and 6.1), when no signature takes it
 as it is; an int literal where a uint is expected is a uint (GLSL writes 7u).
 """
 from dataclasses import dataclass
 
 from .. import glsl
-from ..shading.types import component_type, vector_size, vector_type
+from ..shading.types import SAMPLERS, component_type, vector_size, vector_type
 
 FLOAT_TYPES = ("float", "vec2", "vec3", "vec4")
 MATRIX_TYPES = ("mat2", "mat3", "mat4")
@@ -50,10 +51,11 @@ class Builtin:
         return " or ".join(f"{self.spelling}({', '.join(p)})" for p, _ in self.signatures)
 
 
-_FIXED = {"f": "float", "i": "int", "u": "uint", "b": "bool", "v3": "vec3"}
+_FIXED = {"f": "float", "i": "int", "u": "uint", "b": "bool", "v2": "vec2", "v3": "vec3", "v4": "vec4", "iv2": "ivec2"}
 _GENERIC = {"T": FLOAT_TYPES, "I": ("int", "ivec2", "ivec3", "ivec4"), "U": ("uint", "uvec2", "uvec3", "uvec4"),
             "M": MATRIX_TYPES, "V": ("vec2", "vec3", "vec4"), "IV": ("ivec2", "ivec3", "ivec4"),
-            "UV": ("uvec2", "uvec3", "uvec4"), "B": ("bvec2", "bvec3", "bvec4")}
+            "UV": ("uvec2", "uvec3", "uvec4"), "B": ("bvec2", "bvec3", "bvec4"),
+            "S2": tuple(name for name, (_, coordinate, _) in SAMPLERS.items() if coordinate == 2)}
 VECTOR_TYPES = _GENERIC["V"]
 BOOL_VECTOR_TYPES = _GENERIC["B"]
 
@@ -77,6 +79,8 @@ def _bind(parameters, arguments, literals, allow_conversion):
             return None
         if pattern not in _FIXED and generic.setdefault(pattern, argument) != argument:
             return None
+    if "S2" in generic:
+        generic["G4"] = SAMPLERS[generic["S2"]][0]
     sizes = {vector_size(t) for p, t in generic.items() if p in ("V", "IV", "UV", "B")}
     if len(sizes) > 1:
         return None                                   # mix(vec3, vec3, bvec2)
@@ -140,6 +144,11 @@ BUILTINS = {
     **_declare(((("M",), "f"),), "determinant"),
     **_declare(((("M", "M"), "M"),), "matrixCompMult"),
     **_declare(((("V", "V"), "outer"),), "outerProduct"),     # square only: the dialect has no mat2x3
+    # texture lookup (8.7), two-dimensional so far
+    **_declare(((("S2", "i"), "iv2"),), "textureSize"),
+    **_declare(((("S2", "iv2", "i"), "G4"),), "texelFetch"),
+    **_declare(((("S2", "v2"), "G4"),), "texture"),
+    **_declare(((("S2", "v2", "f"), "G4"),), "textureLod"),
 }
 
 # The dialect object each declaration describes (a shader may import a built-in under another name).

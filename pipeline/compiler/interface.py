@@ -149,6 +149,13 @@ def describe(function, kind):
             raise ShaderCompileError(f"{where}: input {parameter.name!r} is a {variable.type}: GLSL has no bool "
                                      "attributes or varyings (use an int, or a uniform)")
         element = annotation.element if isinstance(annotation, shading_types.ArrayType) else annotation
+        if shading_types.type_name_of(element) in shading_types.SAMPLERS:
+            if parameter.kind != parameter.KEYWORD_ONLY:
+                raise ShaderCompileError(f"{where}: {parameter.name!r} is a {variable.type}: samplers are uniforms "
+                                         "(keyword-only parameters, after a *)")
+            if element is not annotation:
+                raise ShaderCompileError(f"{where}: uniform {parameter.name!r}: arrays of samplers are not "
+                                         "supported (declare one uniform per texture unit)")
         if shading_types.is_struct(element):
             if parameter.kind != parameter.KEYWORD_ONLY:
                 raise ShaderCompileError(f"{where}: input {parameter.name!r} is a struct: structs are uniforms "

@@ -30,6 +30,7 @@ import numpy as np
 from .. import glsl
 from ..shading import integer
 from ..shading.qualifiers import Discard
+from ..shading.textures import fragment_texture
 from ..shading import types as shading_types
 from ..shading.types import _swizzle, vec4
 from .interface import module_helpers, source_tree
@@ -289,6 +290,8 @@ def _namespace(function, kind, types, compiled, namespace):
     helpers = {name: helper for name, helper in module_helpers(function).items() if helper in called}
     namespace.update({k: _as_glsl_constant(v) for k, v in function.__globals__.items()
                       if k not in ("__name__", "__spec__", "__loader__")})
+    if kind == "fragment":       # texture() takes its level of detail from the fragment stage's quads
+        namespace.update({k: fragment_texture for k, v in namespace.items() if v is glsl.texture})
     names = _PipelineNames(namespace, [function, *helpers.values()], types.structs)
     names.bind(namespace)
     jit = numba.njit(error_model="numpy") if compiled else (lambda f: f)

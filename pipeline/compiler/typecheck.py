@@ -82,6 +82,7 @@ class FunctionTypes:
     arrays: set = field(default_factory=set)         # positions of the array constructions `array(T, N)(...)`
     calls: dict = field(default_factory=dict)        # id(ast.Call) -> FunctionTypes of the helper called
     first_assignment: dict = field(default_factory=dict)  # local name -> the statement that first assigns it
+    builtins_called: set = field(default_factory=set)  # names of the built-ins it calls
 
     def type_of(self, node):
         return self.expressions[id(node)]
@@ -120,6 +121,11 @@ class ShaderTypes:
                         found[key] = typed.expressions[id(node)] if found.get(key, typed.expressions[id(node)]) == \
                             typed.expressions[id(node)] else None
         return found
+
+    @property
+    def builtins_called(self):
+        """The names of the built-ins the shader and its helpers call."""
+        return set().union(self.shader.builtins_called, *(helper.builtins_called for helper in self.helpers))
 
     @property
     def casts(self):
@@ -499,6 +505,9 @@ class _Checker:
             return
         if value_type is None:
             raise self.error(statement.lineno, f"{ast.unparse(value)} returns nothing")
+        if value_type in shading_types.SAMPLERS:
+            raise self.error(statement.lineno, f"{ast.unparse(value)} is a {value_type}: a sampler is a uniform, "
+                                               "passed to the texture functions and helpers, never assigned (GLSL 4.1.7)")
         name = target.id
         known = self.scope.get(name)
         if known is None:
@@ -912,6 +921,7 @@ class _Checker:
             raise self.error(node.lineno, f"{builtin.name}({', '.join(arguments)}): no such built-in; it takes "
                                           f"{builtin.describe_signatures()}")
         result, converted = found
+        self.types.builtins_called.add(builtin.name)
         for i, to in converted.items():
             self.coerce(node.args[i], arguments[i], to)
         return result

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from ..shading.types import SAMPLERS
+
 USER_PREFIX = "user_"
 
 
@@ -83,6 +85,20 @@ class KernelInterface:
         return namespace[f"call_{self.name}"]
 
 
+def uniform_parameters(shader):
+    """A shader's uniforms: each one's flat storage, or for a sampler the three arrays of its TextureView."""
+    from ..sampling.binding import texel_dtype
+    parameters = []
+    for i, variable in enumerate(shader.uniforms):
+        if variable.type in SAMPLERS:
+            parameters += [Parameter(user_name("texels", i), array(texel_dtype(variable.type)), f"uniforms[{i}].texels"),
+                           Parameter(user_name("texture", i), array(np.int32), f"uniforms[{i}].ints"),
+                           Parameter(user_name("texture_floats", i), array(np.float32), f"uniforms[{i}].floats")]
+        else:
+            parameters.append(Parameter(user_name("uniform", i), storage_array(variable), f"uniforms[{i}]"))
+    return parameters
+
+
 def vertex_kernel(program):
     """run_vertex_shader: shades every (instance, vertex) slot of a batch (see vertex_loop)."""
     shader = program.vertex
@@ -93,8 +109,7 @@ def vertex_kernel(program):
     for i, variable in enumerate(shader.attributes):  # the attribute's rows, and its divisor (0: per vertex)
         parameters += [Parameter(user_name("attribute", i), storage_array(variable), f"attributes[{i}][0]"),
                        Parameter(user_name("divisor", i), INT, f"attributes[{i}][1]")]
-    parameters += [Parameter(user_name("uniform", i), storage_array(v), f"uniforms[{i}]")
-                   for i, v in enumerate(shader.uniforms)]
+    parameters += uniform_parameters(shader)
     parameters += [Parameter("scale", array(np.float32), "scale"),
                    Parameter("translate", array(np.float32), "translate"),
                    Parameter("out_positions", array(np.float32), "out.positions"),
@@ -111,8 +126,7 @@ def fragment_kernel(program):
                   Parameter("through_pipeline", array(np.bool_), "through_pipeline"),
                   Parameter("window", array(np.float32, 2), "window"),
                   Parameter("varyings", array(np.float32, 2), "varyings")]
-    parameters += [Parameter(user_name("uniform", i), storage_array(v), f"uniforms[{i}]")
-                   for i, v in enumerate(program.fragment.uniforms)]
+    parameters += uniform_parameters(program.fragment)
     parameters += [Parameter("color", array(np.uint32, 2), "color"),
                    Parameter("depth", array(np.uint32, 2), "depth"),
                    Parameter("color_mask", MASK, "state.color_write_mask"),

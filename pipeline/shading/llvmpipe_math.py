@@ -119,8 +119,25 @@ overload(_bits, inline="always")(lambda x: (lambda x: _bits_intr(x)))
 overload(_from_bits, inline="always")(lambda i: (lambda i: _from_bits_intr(i)))
 
 # --- fma: the true fused one (the pipeline's, and lp_build_mad's in the ports) ---
+_SMALLEST_DENORMAL = _F32(1e-45)
+
+
+def _flushing():
+    """Whether this thread's float32 arithmetic flushes denormals: the stage loops set MXCSR's DAZ and FTZ
+    (kernels/denormals.py), which numpy's float32 operations obey but Python's float64 ones here cannot see."""
+    with np.errstate(all="ignore"):
+        return _SMALLEST_DENORMAL * _ONE == _ZERO
+
+
 def _fma_py(a, b, c):
-    """Exactly rounded float32 fma: exact float64 product, TwoSum, midpoint fix."""
+    """Exactly rounded float32 fma: exact float64 product, TwoSum, midpoint fix; with denormals flushed, as
+    the hardware's under DAZ and FTZ, when the thread flushes them."""
+    if _flushing():
+        return _daz(_fma_exact(_daz(_f32(a)), _daz(_f32(b)), _daz(_f32(c))))
+    return _fma_exact(a, b, c)
+
+
+def _fma_exact(a, b, c):
     a, b, c = float(_f32(a)), float(_f32(b)), float(_f32(c))
     p = a * b                        # exact: 24 x 24 bits
     s = p + c

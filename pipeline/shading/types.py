@@ -2,8 +2,8 @@
 small immutable ``__slots__`` classes (float32 components; ints as Python ints held in 32 bits, as
 shading/integer.py computes them), with swizzles, constructors and operators that
 round every step to float32 exactly as the compiled code does (pipeline.shading.numba_types makes
-the same classes Numba value types). Also the type facts the rest of the pipeline uses: TYPES,
-size() and is_integer()."""
+the same classes Numba value types), and the opaque sampler types. Also the type facts the rest of the
+pipeline uses: TYPES, SAMPLERS, size() and is_integer()."""
 import math
 import operator
 
@@ -545,6 +545,21 @@ INTEGER_TYPES = ("int", "uint", "ivec2", "ivec3", "ivec4", "uvec2", "uvec3", "uv
 MATRIX_TYPES = ("mat2", "mat3", "mat4")
 
 
+class _Sampler:
+    """An opaque sampler type (GLSL 4.1.7): the annotation of a uniform that names a texture unit
+    (`tex: sampler2D`, set with `prog["tex"].value = 0`), passed to the texture functions and to helpers.
+    Its value in a running shader is the texture bound to that unit (pipeline.sampling.binding)."""
+
+    def __init__(self):
+        raise TypeError(f"{self.glsl_name} is a uniform's type: a shader cannot make one")
+
+
+# sampler type -> (what texture() returns, components of texture()'s coordinate, of textureSize's result)
+SAMPLERS = {"sampler2D": ("vec4", 2, 2), "isampler2D": ("ivec4", 2, 2), "usampler2D": ("uvec4", 2, 2)}
+SAMPLER_TYPES = {name: type(name, (_Sampler,), {"glsl_name": name, "__doc__": f"GLSL's {name}."})
+                 for name in SAMPLERS}
+
+
 def vector_type(component, n):
     """The type of n components of a scalar type: ("int", 3) -> "ivec3"; n == 1 -> the scalar itself."""
     return component if n == 1 else f"{_VECTOR_PREFIX[component]}{n}"
@@ -573,6 +588,8 @@ def type_name_of(annotation):
     if isinstance(annotation, type):
         if annotation in SCALAR_NAMES:
             return SCALAR_NAMES[annotation]
+        if issubclass(annotation, _Sampler):
+            return annotation.glsl_name
         for name, cls in TYPES.items():
             if annotation is cls:
                 return name
@@ -687,10 +704,11 @@ def size(type_name):
     parts = array_parts(type_name)
     if parts is not None:
         return size(parts[0]) * parts[1]
-    return 1 if type_name in SCALAR_TYPES else TYPES[type_name].size
+    return 1 if type_name in SCALAR_TYPES or type_name in SAMPLERS else TYPES[type_name].size
 
 
 def is_integer(type_name):
     """True for the int, uint and bool types (and arrays of them): stored as int32 words (in attribute buffers
-    and uniforms; a uint's bits)."""
-    return component_type((array_parts(type_name) or (type_name,))[0]) in ("int", "uint", "bool")
+    and uniforms; a uint's bits). A sampler is too: its storage is the texture unit."""
+    element = (array_parts(type_name) or (type_name,))[0]
+    return element in SAMPLERS or component_type(element) in ("int", "uint", "bool")

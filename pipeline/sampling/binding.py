@@ -1,0 +1,169 @@
+"""What a sampler uniform reads at a draw: the texture on its unit, with the state of the sampler bound to
+that unit if there is one (it overrides the texture's own, GL 3.3 section 3.8.2), packed as a TextureView
+(texture_state.py declares its fields). Views are cached per texture contents and state, so a draw that
+changes nothing packs nothing.
+
+An incomplete texture (GL 3.3 section 3.8.14), or a unit with none, is read as Mesa reads it: through a 1x1
+RGBA8 texture holding (0, 0, 0, 255) and the unit's sampler state (main/texobj.c, _mesa_get_fallback_texture),
+so lookups give (0, 0, 0, 1), texelFetch outside its one texel zeros, textureSize (1, 1); an integer sampler
+gets that texel as float bits, (0, 0, 0, 0x3F800000) (measured, notes/llvmpipe-sampling-soa.md)."""
+import numpy as np
+
+from ..api import constants
+from ..api.errors import Error
+from ..shading.types import SAMPLERS, component_type
+from . import texel_formats
+from . import texture_state as ts
+from .texture_state import TextureView
+
+_IMAGE_FILTER = {constants.NEAREST: ts.NEAREST, constants.LINEAR: ts.LINEAR,
+                 constants.NEAREST_MIPMAP_NEAREST: ts.NEAREST, constants.LINEAR_MIPMAP_NEAREST: ts.LINEAR,
+                 constants.NEAREST_MIPMAP_LINEAR: ts.NEAREST, constants.LINEAR_MIPMAP_LINEAR: ts.LINEAR}
+_MIP_FILTER = {constants.NEAREST_MIPMAP_NEAREST: ts.MIP_NEAREST, constants.LINEAR_MIPMAP_NEAREST: ts.MIP_NEAREST,
+               constants.NEAREST_MIPMAP_LINEAR: ts.MIP_LINEAR, constants.LINEAR_MIPMAP_LINEAR: ts.MIP_LINEAR}
+_SWIZZLE_SOURCE = {"R": 0, "G": 1, "B": 2, "A": 3, "0": ts.ZERO, "1": ts.ONE}
+# GL's default texture object, what a unit without a texture has
+_DEFAULT_FILTER = (constants.NEAREST_MIPMAP_LINEAR, constants.LINEAR)
+
+
+def texel_dtype(sampler_type):
+    """The type of the texels a sampler type reads: float32 for sampler2D, int32 and uint32 for the integer ones."""
+    return {"float": np.float32, "int": np.int32, "uint": np.uint32}[component_type(SAMPLERS[sampler_type][0])]
+
+
+class SamplerState:
+    """The sampling state in effect on a unit: the sampler's there, else the texture's."""
+
+    def __init__(self, texture, sampler):
+        source = sampler if sampler is not None else texture
+        self.filter = source.filter if source is not None else _DEFAULT_FILTER
+        if sampler is not None:
+            wraps = sampler._wraps()
+        else:
+            wraps = tuple(ts.REPEAT if r else ts.CLAMP_TO_EDGE for r in (texture.repeat_x, texture.repeat_y)) \
+                if texture is not None else (ts.REPEAT, ts.REPEAT)
+        self.wrap = wraps[:2]
+        self.border = tuple(sampler.border_color) if sampler is not None and sampler.border_color else (0.0,) * 4
+        self.min_lod, self.max_lod = (sampler.min_lod, sampler.max_lod) if sampler is not None else (-1000.0, 1000.0)
+        self.key = (self.filter, self.wrap, self.border, self.min_lod, self.max_lod)
+
+    @property
+    def mipmapped(self):
+        return self.filter[0] in constants.MIPMAP_FILTERS
+
+    @property
+    def image_filters_differ(self):
+        """The min and mag filters within a level differ: a lookup chooses between them by its level of detail."""
+        return _IMAGE_FILTER[self.filter[0]] != _IMAGE_FILTER[self.filter[1]]
+
+
+def _complete(texture, state):
+    """GL 3.3 section 3.8.14: an integer texture filters with NEAREST only; a mipmap filter needs every level
+    from the base to the last (levels = 1 + floor(log2(largest side)), as far as the max level allows)."""
+    if texture._format.kind in (texel_formats.INT, texel_formats.UINT) and \
+            (state.filter[1] != constants.NEAREST or state.filter[0] not in (constants.NEAREST,
+                                                                             constants.NEAREST_MIPMAP_NEAREST)):
+        return False
+    if state.mipmapped:
+        wanted = min(max(texture.size).bit_length() - 1, texture._gl_max_level)
+        return len(texture._levels) > wanted
+    return True
+
+
+class _Fallback:
+    """Mesa's stand-in for an incomplete texture: 1x1 RGBA8 (0, 0, 0, 255); for an integer sampler, the same
+    texel's float bits."""
+
+    def __init__(self, sampler_type):
+        if texel_dtype(sampler_type) == np.float32:
+            self._format, texel = texel_formats.FORMATS["f1"], (0, 0, 0, 255)
+        else:
+            self._format = texel_formats.FORMATS["i4" if texel_dtype(sampler_type) == np.int32 else "u4"]
+            texel = (0, 0, 0, np.float32(1.0).view(np.int32))
+        self._levels = [np.array(texel, self._format.storage).reshape(1, 1, 4)]
+        self.size, self.components, self.swizzle = (1, 1), 4, "RGBA"
+        self._base_level, self._gl_max_level = 0, 1000
+
+
+def _border(texel_format, border):
+    """The border colour as llvmpipe converts it for the format (lp_build_clamp_border_color,
+    lp_setup.c): (floats, int bits)."""
+    floats = np.array(border, np.float32)
+    bits = np.zeros(4, np.int32)
+    if texel_format.kind == texel_formats.UNORM8:
+        floats = np.where(floats > 0, np.where(floats < 1, floats, np.float32(1)), np.float32(0))  # NaN -> 0
+    elif texel_format.kind in (texel_formats.INT, texel_formats.UINT):
+        words = floats.view(np.int32).astype(np.int64)
+        width = np.dtype(texel_format.storage).itemsize * 8
+        if width < 32 and texel_format.kind == texel_formats.UINT:
+            words = np.minimum(words & 0xFFFFFFFF, (1 << width) - 1)
+        elif width < 32:
+            words = np.clip(words, -(1 << (width - 1)), (1 << (width - 1)) - 1)
+        bits = (words & 0xFFFFFFFF).astype(np.uint32).view(np.int32)
+    return floats, bits
+
+
+def _pack(texture, state, fallback):
+    texels, offsets = texel_formats.sampled_copy(texture._levels, texture._format)
+    levels = len(texture._levels)
+    ints = np.zeros(ts.LEVEL_TABLE + ts.LEVEL_FIELDS * levels, np.int32)
+    ints[ts.FORMAT] = texture._format.kind
+    ints[ts.LEVELS] = levels
+    ints[ts.BASE_LEVEL] = texture._base_level
+    ints[ts.LAST_LEVEL] = min(levels - 1, texture._gl_max_level) if state.mipmapped else texture._base_level
+    ints[ts.WRAP_S], ints[ts.WRAP_T] = state.wrap
+    filters = (constants.NEAREST, constants.NEAREST) if fallback and texture._format.kind != texel_formats.UNORM8 \
+        else state.filter
+    ints[ts.MIN_FILTER] = _IMAGE_FILTER[filters[0]]
+    ints[ts.MAG_FILTER] = _IMAGE_FILTER[filters[1]]
+    ints[ts.MIP_FILTER] = _MIP_FILTER.get(filters[0], ts.MIP_NONE)
+    ints[ts.EIGHT_BIT] = eight_bit_path(texture._format, ints)
+    defaults = (ts.ZERO, ts.ZERO, ts.ONE)                    # GL: a missing G or B reads 0, a missing A 1
+    for k, letter in enumerate(texture.swizzle):
+        source = _SWIZZLE_SOURCE[letter]
+        if 0 < source < 4 and source >= texture.components:
+            source = defaults[source - 1]
+        ints[ts.SWIZZLE_R + k] = source
+    floats = np.zeros(ts.FLOAT_FIELDS, np.float32)
+    floats[ts.BORDER_R:ts.BORDER_A + 1], ints[ts.BORDER_BITS_R:ts.BORDER_BITS_A + 1] = \
+        _border(texture._format, state.border)
+    for level, (offset, array) in enumerate(zip(offsets, texture._levels)):
+        row = ts.LEVEL_TABLE + ts.LEVEL_FIELDS * level
+        ints[row:row + ts.LEVEL_FIELDS] = (offset, array.shape[1], array.shape[0])
+    floats[ts.MIN_LOD], floats[ts.MAX_LOD] = state.min_lod, state.max_lod
+    return TextureView(texels, ints, floats)
+
+
+def eight_bit_path(texel_format, ints):
+    """Whether llvmpipe filters through its 8-bit AoS path (lp_bld_sample_soa.c:3739, use_aos): an 8-bit unorm
+    format with REPEAT or CLAMP_TO_EDGE wraps (notes/llvmpipe-sampling-aos.md). The lookup's kind decides the
+    rest (filtering.lookup)."""
+    simple = (ts.REPEAT, ts.CLAMP_TO_EDGE)
+    return int(texel_format.kind == texel_formats.UNORM8 and ints[ts.WRAP_S] in simple and ints[ts.WRAP_T] in simple)
+
+
+class UnitBindings:
+    """A program's sampler uniforms resolved against the context's units, with the views cached."""
+
+    def __init__(self):
+        self._cache = {}
+
+    def view(self, ctx, unit, sampler_type, uniform_name):
+        """(TextureView, SamplerState) of the unit for a uniform of `sampler_type`."""
+        texture, sampler = ctx._textures.get(unit), ctx._samplers.get(unit)
+        if texture is not None and texture._format.sampler != sampler_type:
+            raise Error(f"uniform {uniform_name!r} is a {sampler_type}, but the texture on unit {unit} is "
+                        f"{texture.dtype!r}, which a {texture._format.sampler} reads")
+        state = SamplerState(texture, sampler)
+        complete = texture is not None and _complete(texture, state)
+        # the fallback's one constant texel: every filter and level of detail gives it (but a border may not)
+        state.constant = not complete and ts.CLAMP_TO_BORDER not in state.wrap
+        key = (texture, texture.version if texture is not None else None, complete, sampler_type, state.key)
+        found = self._cache.get(unit)
+        if found is None or found[0] != key:          # the key holds the texture itself: its id could be reused
+            source = texture if complete else _Fallback(sampler_type)
+            if not complete and sampler_type != "sampler2D" and ts.CLAMP_TO_BORDER in state.wrap:
+                raise Error(f"uniform {uniform_name!r}: an incomplete integer texture sampled with a border colour "
+                            "(Mesa samples its fallback texture through the float path) is not emulated")
+            found = self._cache[unit] = (key, _pack(source, state, not complete), state)
+        return found[1], found[2]

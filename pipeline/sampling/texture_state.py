@@ -1,0 +1,37 @@
+"""The run-time description of the texture a sampler uniform reads, declared once: what sampling.binding
+packs and the sampling functions read. It is two small arrays beside the texels, so a change of filter,
+wrap mode or texture needs no new kernel (the fields are run-time arguments, state.py's rule):
+
+  ints:   the fields below, then for each level from LEVEL_TABLE on: its offset in the texels, width, height
+  floats: the fields below
+
+Codes are the emulator's own, not GL's enums. An incomplete texture is read as Mesa reads it, through a 1x1
+texture of its own (sampling.binding), so every view is a texture's."""
+from collections import namedtuple
+
+TextureView = namedtuple("TextureView", "texels ints floats")
+TextureView.__doc__ = """A sampler's value while a shader runs, in both modes: the texels of every level
+(sampling.texel_formats) and the int and float fields below."""
+# the int fields
+(FORMAT,          # texel_formats.UNORM8, FLOAT, INT or UINT
+ LEVELS,          # levels held in the texels
+ BASE_LEVEL,      # the levels a lookup may choose, base to last (GL_TEXTURE_BASE_LEVEL, clamped max level)
+ LAST_LEVEL,
+ WRAP_S, WRAP_T,  # REPEAT, CLAMP_TO_EDGE, CLAMP_TO_BORDER, MIRRORED_REPEAT
+ MIN_FILTER,      # NEAREST or LINEAR: within a level, when minifying
+ MAG_FILTER,      # NEAREST or LINEAR, when magnifying
+ MIP_FILTER,      # MIP_NONE, MIP_NEAREST or MIP_LINEAR: between levels
+ EIGHT_BIT,       # 1: llvmpipe's 8-bit (AoS) path filters this texture, else its float (SoA) path
+ SWIZZLE_R, SWIZZLE_G, SWIZZLE_B, SWIZZLE_A,   # per channel of the result: a texel channel 0-3, ZERO or ONE
+ BORDER_BITS_R, BORDER_BITS_G, BORDER_BITS_B, BORDER_BITS_A,   # an integer texture's border colour
+ LEVEL_TABLE) = range(19)
+LEVEL_FIELDS = 3                     # per level: offset, width, height
+
+# the float fields
+(BORDER_R, BORDER_G, BORDER_B, BORDER_A,   # a float texture's border colour, as llvmpipe converts it
+ MIN_LOD, MAX_LOD, LOD_BIAS, FLOAT_FIELDS) = range(8)
+
+NEAREST, LINEAR = 0, 1
+MIP_NONE, MIP_NEAREST, MIP_LINEAR = 0, 1, 2
+REPEAT, CLAMP_TO_EDGE, CLAMP_TO_BORDER, MIRRORED_REPEAT = range(4)
+ZERO, ONE = 4, 5                     # swizzle sources beside the texel's channels

@@ -1,0 +1,127 @@
+"""The texture lookup functions (GLSL 3.30 section 8.7) on two-dimensional samplers: textureSize, texelFetch,
+texture and textureLod. texture() in a fragment shader needs derivatives for its level of detail; until the
+fragment stage computes them, a draw whose texture state needs one is refused (api/program.py), and texture()
+is textureLod(s, p, 0.0), what it means in a vertex shader. A sampler's value is the TextureView of the texture on its unit (pipeline.sampling);
+the arithmetic is pipeline.sampling's, llvmpipe's. Each function is plain Python that Numba compiles unchanged;
+only the last step, making the gvec4 of the sampler's type (vec4, ivec4 or uvec4) with the texture's swizzle,
+has one implementation per texel type."""
+import numpy as np
+from numba.core import types
+from numba.extending import overload, register_jitable
+
+from ..sampling import float_path
+from ..sampling import texture_state as ts
+from ..sampling.filtering import integer_lookup, lookup
+from ..sampling.texel_fetch import level_size, texel_index
+from .componentwise import _dual
+from .types import ivec2, ivec4, uvec4, vec4
+
+
+
+def decode(view, value):
+    """A stored value as a shader reads it: a float texture's decoded (float_path.decode), an integer one's as
+    it is."""
+    return float_path.decode(view.ints, value) if view.texels.dtype == np.float32 else value
+
+
+@overload(decode)
+def _decode_overload(view, value):
+    if view[0].dtype == types.float32:
+        return lambda view, value: float_path.decode(view.ints, value)
+    return lambda view, value: value
+
+
+def channels(view, s, t, lod):
+    """The four channels of a lookup with an explicit level of detail, before the swizzle."""
+    if view.texels.dtype == np.float32:
+        return lookup(view, s, t, lod, True)
+    return integer_lookup(view, s, t)
+
+
+@overload(channels)
+def _channels_overload(view, s, t, lod):
+    if view[0].dtype == types.float32:
+        return lambda view, s, t, lod: lookup(view, s, t, lod, True)
+    return lambda view, s, t, lod: integer_lookup(view, s, t)
+
+
+def implicit_channels(view, s, t):
+    """channels() of a lookup whose level of detail the fragment stage gives (texture() there)."""
+    if view.texels.dtype == np.float32:
+        return lookup(view, s, t, np.float32(0.0), False)
+    return integer_lookup(view, s, t)
+
+
+@overload(implicit_channels)
+def _implicit_channels_overload(view, s, t):
+    if view[0].dtype == types.float32:
+        return lambda view, s, t: lookup(view, s, t, np.float32(0.0), False)
+    return lambda view, s, t: integer_lookup(view, s, t)
+
+
+def gvec4(view, r, g, b, a, inside=True):
+    """The lookup's result as the sampler's type gives it (vec4, ivec4 or uvec4), its channels chosen by the
+    texture's swizzle (which gives a missing alpha 1); zero channels where not `inside` the texture."""
+    make = {np.float32: vec4, np.int32: ivec4, np.uint32: uvec4}[view.texels.dtype.type]
+    return _gvec4(make, 0, 1)(view, r, g, b, a, inside)
+
+
+def _gvec4(make, zero, one):
+    def choose(ints, k, channels):
+        source = ints[ts.SWIZZLE_R + k]
+        return channels[source] if source < 4 else zero if source == ts.ZERO else one
+
+    def implementation(view, r, g, b, a, inside=True):
+        ints = view.ints
+        channels = (r, g, b, a) if inside else (zero, zero, zero, zero)
+        return make(choose(ints, 0, channels), choose(ints, 1, channels), choose(ints, 2, channels),
+                    choose(ints, 3, channels))
+    choose = register_jitable(choose)
+    return implementation
+
+
+@overload(gvec4)
+def _gvec4_overload(view, r, g, b, a, inside=True):
+    make, zero, one = {types.float32: (vec4, np.float32(0.0), np.float32(1.0)),
+                       types.int32: (ivec4, np.int64(0), np.int64(1)),
+                       types.uint32: (uvec4, np.int64(0), np.int64(1))}[view[0].dtype]
+    return _gvec4(make, zero, one)
+
+
+def textureSize(sampler, lod):
+    """The size of level lod (from the base level) of the sampler's texture."""
+    width, height = level_size(sampler.ints, lod)
+    return ivec2(width, height)
+
+
+def texelFetch(sampler, p, lod):
+    """Texel p of level lod, unfiltered; zeros outside the level (llvmpipe's bounds check)."""
+    index = texel_index(sampler.ints, p.x, p.y, lod)
+    at = max(index, 0)
+    texels = sampler.texels
+    return gvec4(sampler, decode(sampler, texels[at]), decode(sampler, texels[at + 1]),
+                 decode(sampler, texels[at + 2]), decode(sampler, texels[at + 3]), index >= 0)
+
+
+def texture(sampler, p):
+    """The texture filtered at p. In a vertex shader the level of detail is 0 (GLSL 3.30 section 8.7)."""
+    r, g, b, a = channels(sampler, p.x, p.y, np.float32(0.0))
+    return gvec4(sampler, r, g, b, a)
+
+
+def fragment_texture(sampler, p):
+    """texture() in a fragment shader (compiler/transform.py binds it there): an implicit level of detail, which
+    llvmpipe computes per 2x2 quad and which takes its 8-bit path whatever the filters. The emulator does not
+    compute derivatives yet: api/program.py refuses the texture states whose result would depend on them."""
+    r, g, b, a = implicit_channels(sampler, p.x, p.y)
+    return gvec4(sampler, r, g, b, a)
+
+
+def textureLod(sampler, p, lod):
+    """The texture filtered at p with level of detail lod."""
+    r, g, b, a = channels(sampler, p.x, p.y, lod)
+    return gvec4(sampler, r, g, b, a)
+
+
+for _function in (textureSize, texelFetch, texture, fragment_texture, textureLod):
+    _dual(_function)
