@@ -13,6 +13,7 @@ The built-ins shadow Python's abs, min, max, round, pow, any and all in a module
 (any and all still take Python iterables).
 """
 from .shading.bits import floatBitsToInt, floatBitsToUint, intBitsToFloat, uintBitsToFloat
+from .shading.derivatives import dFdx, dFdy, fwidth
 from .shading.geometric import cross, distance, dot, faceforward, length, normalize, reflect, refract
 from .shading.matrices import determinant, inverse, matrixCompMult, outerProduct, transpose
 from .shading.qualifiers import discard, flat, noperspective, smooth
@@ -45,6 +46,8 @@ __all__ = [
     "lessThan", "lessThanEqual", "greaterThan", "greaterThanEqual", "equal", "notEqual", "any", "all", "not_",
     # matrices
     "transpose", "determinant", "inverse", "matrixCompMult", "outerProduct",
+    # derivatives (fragment shaders)
+    "dFdx", "dFdy", "fwidth",
     # samplers and texture lookup
     "sampler2D", "isampler2D", "usampler2D", "textureSize", "texelFetch", "texture", "textureLod",
     # interpolation qualifiers and discard

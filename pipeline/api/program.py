@@ -6,6 +6,7 @@ from ..compiler.kernel_module import compile_program
 from ..shading.types import array_parts, component_type, size
 from ..compiler.link import link
 from ..kernels import fragment_loop
+from ..sampling import texture_state
 from ..sampling.binding import UnitBindings
 from ..shading.types import SAMPLERS
 from .constants import MAX_TEXTURE_UNITS
@@ -135,7 +136,7 @@ class Program:
         for stage, i, variable in self._sampler_uniforms:
             unit = int(self._uniform_storage[variable.name][0])
             view, state = self._bindings.view(self.ctx, unit, variable.type, variable.name)
-            _refuse_what_is_not_emulated(variable.name, unit, state, stage, builtins)
+            _refuse_what_is_not_emulated(variable.name, unit, state, view, stage, builtins)
             stages[stage][i] = view
         return tuple(tuple(arrays) for arrays in stages)
 
@@ -162,20 +163,19 @@ class Program:
         pass
 
 
-def _refuse_what_is_not_emulated(name, unit, state, stage, builtins):
-    """Lookups whose result llvmpipe makes from several pixels at once, which the emulator does not do yet:
-    texture() in a fragment shader needs its level of detail from the derivatives of a 2x2 quad, and with
-    different min and mag filters llvmpipe chooses the filter for a group of 8 pixels (or vertices) together
-    (notes/llvmpipe-sampling-soa.md, section 4)."""
-    lod_lookups = ("textureLod",) + (("texture",) if stage == 1 else ())
-    used = [f for f in lod_lookups if f in builtins[stage]]
-    if not used or state.constant:
+def _refuse_what_is_not_emulated(name, unit, state, view, stage, builtins):
+    """Lookups whose result llvmpipe makes from two quads at once, which the emulator does not do yet: with
+    different min and mag filters, its float path chooses between them for a group of 8 pixels (or vertices)
+    together (notes/llvmpipe-sampling-soa.md, section 4). texture() in a fragment shader on the 8-bit path
+    decides per quad, which the emulator does (compiler/quads.py); textureLod never takes the 8-bit path then."""
+    if state.constant or not state.image_filters_differ:
         return
-    if state.image_filters_differ:
-        raise Error(f"render: uniform {name!r} (unit {unit}): {used[0]}() with different min and mag filters "
-                    f"{state.filter}: llvmpipe chooses between them for a group of 8 pixels at once, which the "
-                    "emulator does not reproduce yet (give the min and mag filter the same image filter)")
-    if stage == 1 and "texture" in used and state.mipmapped:
-        raise Error(f"render: uniform {name!r} (unit {unit}): texture() in a fragment shader with mipmap filter "
-                    f"{state.filter} needs its level of detail from derivatives, which the emulator does not "
-                    "compute yet (use textureLod, or a filter without mipmaps)")
+    if "textureLod" in builtins[stage]:
+        used = "textureLod"
+    elif stage == 1 and "texture" in builtins[stage] and not view.ints[texture_state.EIGHT_BIT]:
+        used = "texture"
+    else:
+        return
+    raise Error(f"render: uniform {name!r} (unit {unit}): {used}() with different min and mag filters "
+                f"{state.filter} on this texture: llvmpipe chooses between them for a group of 8 pixels at once, "
+                "which the emulator does not reproduce yet (give the min and mag filter the same image filter)")

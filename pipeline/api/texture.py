@@ -1,7 +1,7 @@
 """moderngl.Texture: a 2D texture's levels, its sampling state, and use(location) to bind it to a unit."""
 import numpy as np
 
-from ..sampling import texel_formats
+from ..sampling import mipmaps, texel_formats
 from . import constants
 from .errors import Error, as_bytes
 
@@ -60,7 +60,8 @@ class Texture:
         self._components = components
         self._dtype = dtype
         self._levels = [np.zeros((height, width, components), self._format.storage)]
-        self._max_level = 0                  # the last level build_mipmaps made (moderngl's bookkeeping)
+        self._max_level = 0                  # moderngl's: the last build_mipmaps' max_level, the highest
+                                             # level read and write accept
         self._base_level, self._gl_max_level = 0, 1000
         self.version = 0                     # bumped by every change of texels or state: bindings are cached
         linear = self._format.kind in (texel_formats.UNORM8, texel_formats.FLOAT)
@@ -157,6 +158,9 @@ class Texture:
         if not isinstance(level, (int, np.integer)) or level < 0 or level > self._max_level:
             raise Error(f"{what}: invalid level {level!r} (the texture has levels 0 to {self._max_level}; "
                         "build_mipmaps makes the others)")
+        if level >= len(self._levels):      # moderngl lets it through; GL has no such image and does nothing
+            raise Error(f"{what}: level {level} does not exist (build_mipmaps made levels 0 to "
+                        f"{len(self._levels) - 1} of this {self._size[0]}x{self._size[1]} texture)")
 
     def write(self, data, viewport=None, level=0, alignment=1):
         """Writes texels into a level, or into the viewport (x, y, width, height) or (width, height) of it."""
@@ -202,7 +206,20 @@ class Texture:
         view[write_offset:write_offset + len(data)] = data
 
     def build_mipmaps(self, base=0, max_level=1000):
-        raise Error("texture.build_mipmaps: mipmaps are not supported by the emulator yet")
+        """moderngl's build_mipmaps: GL_TEXTURE_BASE_LEVEL = base, GL_TEXTURE_MAX_LEVEL = max_level,
+        glGenerateMipmap (sampling.mipmaps), then the filter (LINEAR_MIPMAP_LINEAR, LINEAR), even for an
+        integer texture, which glGenerateMipmap refuses and the filter makes incomplete. Levels up to
+        max_level may then be read and written."""
+        if base < 0 or max_level < 0:
+            raise Error(f"texture.build_mipmaps: base ({base!r}) and max_level ({max_level!r}) must be at least 0")
+        if base > self._max_level:
+            raise Error(f"texture.build_mipmaps: invalid base {base!r} (moderngl allows up to the max_level "
+                        f"of the last build_mipmaps, {self._max_level})")
+        self._base_level, self._gl_max_level = base, max_level
+        self._levels = mipmaps.generate(self._levels, base, max_level, self._format)
+        self._filter = (constants.LINEAR_MIPMAP_LINEAR, constants.LINEAR)
+        self._max_level = max_level
+        self._changed()
 
     # -- binding
     def use(self, location=0):

@@ -144,12 +144,16 @@ BUILTINS = {
     **_declare(((("M",), "f"),), "determinant"),
     **_declare(((("M", "M"), "M"),), "matrixCompMult"),
     **_declare(((("V", "V"), "outer"),), "outerProduct"),     # square only: the dialect has no mat2x3
+    # derivatives (8.8): fragment shaders only (compiler/quads.py computes them)
+    **_declare(_T1, "dFdx", "dFdy", "fwidth"),
     # texture lookup (8.7), two-dimensional so far
     **_declare(((("S2", "i"), "iv2"),), "textureSize"),
     **_declare(((("S2", "iv2", "i"), "G4"),), "texelFetch"),
     **_declare(((("S2", "v2"), "G4"),), "texture"),
     **_declare(((("S2", "v2", "f"), "G4"),), "textureLod"),
 }
+
+FRAGMENT_ONLY = ("dFdx", "dFdy", "fwidth")
 
 # The dialect object each declaration describes (a shader may import a built-in under another name).
 BY_OBJECT = {id(getattr(glsl, name)): builtin for name, builtin in BUILTINS.items()}

@@ -30,11 +30,13 @@ import numpy as np
 from .. import glsl
 from ..shading import integer
 from ..shading.qualifiers import Discard
-from ..shading.textures import fragment_texture
+from ..shading import textures
 from ..shading import types as shading_types
 from ..shading.types import _swizzle, vec4
 from .interface import module_helpers, source_tree
+from . import quads
 from .algebraic import CALLED, Algebraic
+from .errors import ShaderCompileError
 from .builtins import BY_OBJECT
 from .reassociate import rebalance
 from .typecheck import position
@@ -226,7 +228,8 @@ class _PipelineNames:
     in the shader's module."""
     OBJECTS = {"float32": np.float32, **{name: getattr(integer, name) for name in integer.__all__},
                **{name: cls for name, cls in shading_types.TYPES.items() if name not in shading_types.SCALAR_TYPES},
-               **{name: getattr(glsl, name) for name in CALLED}}      # the built-ins algebraic.py's rules call
+               **{name: getattr(glsl, name) for name in CALLED},      # the built-ins algebraic.py's rules call
+               "abs": glsl.abs, "quad_rho2": textures.quad_rho2, "quad_texture": textures.quad_texture}  # quads.py's
 
     def __init__(self, namespace, functions, structs):
         self.taken = _names_in(namespace, functions)
@@ -238,6 +241,10 @@ class _PipelineNames:
 
     def temporary(self):
         return _fresh("pipeline_part", self.taken)
+
+    def fresh(self, stem):
+        """A name of the pipeline's own for a variable it makes (quads.py's per-lane ones)."""
+        return _fresh(f"pipeline_{stem}", self.taken)
 
     def bind(self, namespace):
         namespace.update({self.names[stem]: value for stem, value in self.objects.items()})
@@ -251,6 +258,11 @@ def _rewritten(function, kind, names, types, namespace, compiled):
                      function.__globals__).visit(source_tree(function))
     tree = _GlslSemantics(names, types).visit(tree)
     tree = _Float32Literals(names).visit(rebalance(tree))
+    if kind == "fragment" and quads.needs_quads(types.builtins_called):
+        tree.body[0] = _quad_shader(tree.body[0], function, names, types)
+        kind = "quad fragment"        # returns each lane's (colour, alive) itself
+    elif kind == "quad helper":
+        tree.body[0] = _quad_shader(tree.body[0], function, names, types, helper=True)
     if compiled:
         arguments = tree.body[0].args
         arguments.args += arguments.kwonlyargs  # uniforms: positional after the inputs (Numba binds keyword-only
@@ -261,6 +273,72 @@ def _rewritten(function, kind, names, types, namespace, compiled):
     local = {}
     exec(compile(tree, function.__code__.co_filename, "exec"), namespace, local)
     return local[function.__name__]
+
+
+def _cross_lane_helpers(types):
+    """The helpers that make cross-lane calls (quads.CROSS_LANE), themselves or through the helpers they call."""
+    found = {h.function for h in types.helpers if h.builtins_called & set(quads.CROSS_LANE)}
+    grown = True
+    while grown:
+        grown = False
+        for helper in types.helpers:
+            if helper.function not in found and any(c.function in found for c in helper.calls.values()):
+                found.add(helper.function)
+                grown = True
+    return found
+
+
+def _quad_shader(definition, function, names, types, helper=False):
+    """The fragment shader, or one of its helpers, in lockstep over a 2x2 quad (quads.py)."""
+    from .errors import located
+    from .interface import describe
+    builtin_name = _builtin_names(function)
+    in_lockstep = _cross_lane_helpers(types)
+
+    def cross_lane(call):
+        name = builtin_name(call)
+        if name in quads.CROSS_LANE:
+            return name
+        target = function.__globals__.get(call.func.id) if isinstance(call.func, ast.Name) else None
+        return quads.HELPER if target in in_lockstep else None
+
+    kind = "helper" if helper else "fragment"
+    error = lambda line, reason: ShaderCompileError(located(function, line, kind, reason))
+    zero = _Zeros(names, types.structs)
+    if not helper:
+        inputs = [v.name for v in describe(function, "fragment").inputs]
+        return quads.QuadShader(definition, inputs, types.shader.variables, zero.of, cross_lane, names,
+                                error).rewrite()
+    instances = [h for h in types.helpers if h.function is function]
+    if any((h.variables, h.returns) != (instances[0].variables, instances[0].returns) for h in instances):
+        raise error(definition.lineno, f"helper {function.__name__} is called with arguments of different types, "
+                                       "and calls derivatives or texture(): give it one signature")
+    inputs = [name for name, _ in instances[0].parameters]
+    return quads.QuadShader(definition, inputs, instances[0].variables, zero.of, cross_lane, names, error,
+                            returns=instances[0].returns, helper=True).rewrite()
+
+
+class _Zeros:
+    """The zero value of a shader type, as an expression: what quads.py starts each lane's locals with."""
+
+    def __init__(self, names, structs):
+        self.names, self.structs = names, structs
+
+    def of(self, type_name):
+        call = lambda name, *arguments: ast.Call(ast.Name(self.names[name], ast.Load()), list(arguments), [])
+        float_zero = call("float32", ast.Constant(0.0))
+        parts = shading_types.array_parts(type_name)
+        if parts is not None:
+            return ast.Tuple([self.of(parts[0]) for _ in range(parts[1])], ast.Load())
+        if type_name in self.structs:
+            return call(f"struct {type_name}", *(self.of(t) for _, t in self.structs[type_name].glsl_members))
+        component = shading_types.component_type(type_name)
+        scalar = {"float": float_zero, "int": ast.Constant(0), "bool": ast.Constant(False),
+                  "uint": call("uint_wrap", ast.Constant(0))}[component]
+        if type_name in shading_types.SCALAR_TYPES:
+            return scalar
+        return call(type_name, float_zero if component == "float" else
+                    ast.Constant(False) if component == "bool" else ast.Constant(0))
 
 
 def _builtin_names(function):
@@ -290,13 +368,13 @@ def _namespace(function, kind, types, compiled, namespace):
     helpers = {name: helper for name, helper in module_helpers(function).items() if helper in called}
     namespace.update({k: _as_glsl_constant(v) for k, v in function.__globals__.items()
                       if k not in ("__name__", "__spec__", "__loader__")})
-    if kind == "fragment":       # texture() takes its level of detail from the fragment stage's quads
-        namespace.update({k: fragment_texture for k, v in namespace.items() if v is glsl.texture})
     names = _PipelineNames(namespace, [function, *helpers.values()], types.structs)
     names.bind(namespace)
     jit = numba.njit(error_model="numpy") if compiled else (lambda f: f)
+    in_lockstep = _cross_lane_helpers(types) if kind == "fragment" else set()
     for name, helper in helpers.items():
-        namespace[name] = jit(_rewritten(helper, "helper", names, types, namespace, compiled))
+        namespace[name] = jit(_rewritten(helper, "quad helper" if helper in in_lockstep else "helper", names, types,
+                                         namespace, compiled))
     return jit(_rewritten(function, kind, names, types, namespace, compiled))
 
 
@@ -316,13 +394,16 @@ def python_shader(interface, types):
     function = interface.function
     if not function.__code__.co_freevars:
         function = _namespace(function, interface.kind, types, False, {})
-    n_inputs = len(interface.inputs)
+    in_quads = interface.kind == "fragment" and quads.needs_quads(types.builtins_called)
+    n_inputs = len(interface.inputs) * (quads.LANES if in_quads else 1)
     names = [v.name for v in interface.uniforms]
 
     def call(args):
         with np.errstate(all="ignore"):       # float32 overflow, NaN casts: values, as in compiled code
             return function(*args[:n_inputs], **dict(zip(names, args[n_inputs:])))
 
+    if in_quads:                              # each lane's (colour, alive), discard included
+        return lambda *args: call(args)
     if interface.kind == "fragment":
         def fragment(*args):
             try:

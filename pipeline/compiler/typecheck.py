@@ -18,7 +18,7 @@ import numpy as np
 from ..shading import types as shading_types
 from ..shading.qualifiers import Qualified, discard
 from ..shading.types import MATRIX_TYPES, SCALAR_TYPES, VECTOR_TYPES, component_type, vector_size, vector_type
-from .builtins import BY_OBJECT, FLOAT_TYPES, is_reserved
+from .builtins import BY_OBJECT, FLOAT_TYPES, FRAGMENT_ONLY, is_reserved
 from .errors import ShaderCompileError, located
 from .interface import module_helpers, source_tree
 
@@ -160,7 +160,13 @@ def check(interface, debug=False):
     parameters = [(v.name, v.type) for v in interface.inputs + interface.uniforms]
     program = _Program(helpers, debug)
     shader = _Checker(program, interface.function, interface.kind, parameters, interface).run()
-    return ShaderTypes(shader, program.order, program.structs)
+    types = ShaderTypes(shader, program.order, program.structs)
+    for helper in types.helpers if interface.kind == "vertex" else ():
+        for name in sorted(helper.builtins_called & set(FRAGMENT_ONLY)):
+            raise ShaderCompileError(located(helper.function, helper.tree.lineno, "helper",
+                                             f"{name}() is for fragment shaders, and vertex shader "
+                                             f"{interface.function.__qualname__} calls this helper"))
+    return types
 
 
 def refuse_reserved_names(interface):
@@ -921,6 +927,9 @@ class _Checker:
             raise self.error(node.lineno, f"{builtin.name}({', '.join(arguments)}): no such built-in; it takes "
                                           f"{builtin.describe_signatures()}")
         result, converted = found
+        if builtin.name in FRAGMENT_ONLY and self.kind == "vertex":
+            raise self.error(node.lineno, f"{builtin.name}() is for fragment shaders (GLSL 8.8: derivatives come "
+                                          "from the fragment stage's quads)")
         self.types.builtins_called.add(builtin.name)
         for i, to in converted.items():
             self.coerce(node.args[i], arguments[i], to)

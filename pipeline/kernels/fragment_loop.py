@@ -90,15 +90,13 @@ def run_fragment_part(part_index, {parameters}):
             for band in range(py_first >> BAND_BITS, (py_last >> BAND_BITS) + 1):
                 if band % n_threads != part{setup_only_skip}:
                     continue
-                for py in range(max(py_first, band << BAND_BITS), min(py_last, ((band + 1) << BAND_BITS) - 1) + 1):
-                    if px_last - px_first < NARROW:  # a few pixels: testing them beats dividing
-                        first, last = covered_span_narrow(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2,
-                                                          py, px_first, px_last)
-                    else:
-                        first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py,
-                                                   px_first, px_last)
-                    if first > last{setup_only_empty}:
-                        continue
+{rows}
+    restore_fp_state(fp_state)
+''')
+
+
+# The plane equations of z, 1/w and the varyings, once per triangle, when it is found to cover a pixel.
+PLANES = check_template('''
                     if not planes_ready:  # plane equations only for triangles that cover a pixel
                         planes_ready = True
                         x0, y0 = window[i0, 0], window[i0, 1]
@@ -110,6 +108,16 @@ def run_fragment_part(part_index, {parameters}):
                                                      x0, y0, dx01, dy01, dx20, dy20)
 {plane_setup}
 {stop_after_setup}
+''')
+
+
+# The fragment stage row by row: each covered span's depth and varyings as arrays, then the shader.
+ROWS = check_template('''
+                for py in range(max(py_first, band << BAND_BITS), min(py_last, ((band + 1) << BAND_BITS) - 1) + 1):
+                    first, last = row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, px_first, px_last)
+                    if first > last{setup_only_empty}:
+                        continue
+{planes}
                     fy = np.float32(py)
                     for i in range(last - first + 1):  # the span's depth and varyings, as arrays (SIMD)
                         fx = np.float32(first + i)
@@ -121,7 +129,37 @@ def run_fragment_part(part_index, {parameters}):
                         w = one / inverse_w
 {interpolate}
 {shading}
-    restore_fp_state(fp_state)
+''')
+
+
+# The fragment stage quad by quad, for a shader that reads the other pixels of its 2x2 quad (derivatives,
+# texture(); compiler/quads.py): quads at even x and y, as llvmpipe's (lp_bld_quad.c), every lane shaded,
+# those outside the triangle (helpers) from their extrapolated plane values; a lane is written where it is
+# covered, passes the depth test and is alive. A quad no lane of which is kept is not shaded.
+QUAD_ROWS = check_template('''
+                band_last = min(py_last, ((band + 1) << BAND_BITS) - 1)
+                for py in range(max(py_first, band << BAND_BITS) & ~1, band_last + 1, 2):
+                    first0, last0 = 1, 0
+                    first1, last1 = 1, 0
+                    if py >= py_first:
+                        first0, last0 = row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py,
+                                                 px_first, px_last)
+                    if py + 1 <= band_last:
+                        first1, last1 = row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py + 1,
+                                                 px_first, px_last)
+                    if first0 > last0 and first1 > last1{setup_only_empty}:
+                        continue
+{planes}
+                    low = min(first0 if first0 <= last0 else width, first1 if first1 <= last1 else width)
+                    high = max(last0 if first0 <= last0 else -1, last1 if first1 <= last1 else -1)
+                    for qx in range(low & ~1, high + 1, 2):
+{lanes}
+                        if not (keep0 or keep1 or keep2 or keep3):
+                            continue
+{stop_after_raster}
+                        {results} = fragment_shader({shader_arguments})
+{stop_after_fragment}
+{writes}
 ''')
 
 
@@ -208,48 +246,113 @@ def _stop(variant, stage, statement, indent):
     return f"{' ' * indent}{statement}  # timing variant: stop after {stage}" if variant == stage else ""
 
 
-def generate(program, interface, variant=DRAW):
-    """The loop's source; `variant` is DRAW, or the stage (STAGES) after which a timing variant stops."""
-    assert variant in STAGES, variant
-    shader = program.fragment
+def _input_loads(program, indent, lane=None):
+    """The fragment shader's inputs, loaded from the interpolated values, and the names it is called with:
+    those of the row-by-row loop, or of quad lane `lane` (0-3)."""
     offsets = program.varying_offsets
-    inputs, arguments = [], []
-    for i, v in enumerate(shader.inputs):
-        name = user_name("input", i)
+    pad = " " * indent
+    suffix = "" if lane is None else f"lane{lane}_"
+    fx, fy, z, inverse_w = ("fx", "fy", "z", "inverse_w") if lane is None else \
+        (f"lane{lane}_x", f"lane{lane}_y", f"lane{lane}_z", f"lane{lane}_inverse_w")
+    value_kind = "value" if lane is None else f"value{lane}"
+    loads, arguments = [], []
+    for i, v in enumerate(program.fragment.inputs):
+        name = user_name(f"{suffix}input", i)
         if v.name == "gl_FragCoord":
-            inputs.append(f"                        {name} = vec4(fx + half, fy + half, z, inverse_w)")
+            loads.append(f"{pad}{name} = vec4({fx} + half, {fy} + half, {z}, {inverse_w})")
         elif v.name == "gl_FrontFacing":
             name = "front_facing"
         else:
-            components = [component_name("value", offsets[v.name] + c) for c in range(v.size)]
+            components = [component_name(value_kind, offsets[v.name] + c) for c in range(v.size)]
             if component_type(v.type) != "float":                  # a flat int or uint comes as its bits, copied
                 components = [f"floatBitsToInt({c})" for c in components]
             value = components[0] if v.type in ("float", "int") else f"uint_wrap({components[0]})" \
                 if v.type == "uint" else f"{v.type}({', '.join(components)})"
-            inputs.append(f"                        {name} = {value}")
+            loads.append(f"{pad}{name} = {value}")
         arguments.append(name)
-    arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
+    return loads, arguments
+
+
+def _quad_lanes(program, code):
+    """Each lane's position, depth, 1/w, varyings and inputs, and whether it is kept (covered and through the
+    depth test); the shader's arguments, all lanes' inputs then the uniforms."""
+    pad = " " * 24
+    lines, arguments = [], []
+    for lane in range(4):
+        dx, dy = lane & 1, lane >> 1
+        x, y, name = f"qx + {dx}" if dx else "qx", f"py + {dy}" if dy else "py", f"lane{lane}"
+        first, last = f"first{dy}", f"last{dy}"
+        lines += [f"{pad}{name}_x, {name}_y = np.float32({x}), np.float32({y})",
+                  f"{pad}{name}_z = evaluate(z_a0, z_dadx, z_dady, {name}_x, {name}_y)",
+                  f"{pad}{name}_z24 = to_z24({name}_z)",
+                  f"{pad}{name}_inverse_w = evaluate(w_a0, w_dadx, w_dady, {name}_x, {name}_y)",
+                  f"{pad}{name}_w = one / {name}_inverse_w",
+                  f"{pad}keep{lane} = {first} <= {x} <= {last} and (not depth_test or passes(depth_function, "
+                  f"{name}_z24, depth[{y}, {x}]))"]
+        for k, mode in enumerate(program.interpolation_modes):
+            a0, dadx, dady = component_name("a0", k), component_name("dadx", k), component_name("dady", k)
+            value = component_name(f"value{lane}", k)
+            if mode == FLAT:
+                lines.append(f"{pad}{value} = {a0}")
+            else:
+                weight = f" * {name}_w" if mode == SMOOTH else ""
+                lines.append(f"{pad}{value} = evaluate({a0}, {dadx}, {dady}, {name}_x, {name}_y){weight}")
+        loads, lane_arguments = _input_loads(program, 24, lane)
+        lines += loads
+        arguments += lane_arguments
+    arguments += [user_name("uniform_value", i) for i in range(len(program.fragment.uniforms))]
+    return lines, arguments
+
+
+def _quad_writes():
+    pad = " " * 24
+    lines = []
+    for lane in range(4):
+        x, y = ("qx + 1" if lane & 1 else "qx"), ("py + 1" if lane >> 1 else "py")
+        lines += [f"{pad}if keep{lane} and lane{lane}_alive:",
+                  f"{pad}    color[{y}, {x}] = merge(color[{y}, {x}], pack_unorm8(lane{lane}_colour), color_mask)",
+                  f"{pad}    if depth_test and depth_write:",
+                  f"{pad}        depth[{y}, {x}] = lane{lane}_z24"]
+    return lines
+
+
+def generate(program, interface, variant=DRAW, quads=False):
+    """The loop's source; `variant` is DRAW, or the stage (STAGES) after which a timing variant stops; `quads`:
+    the shader is in lockstep over 2x2 quads (compiler/quads.py)."""
+    assert variant in STAGES, variant
+    shader = program.fragment
     code = _plane_code(program)
-    span = shader.straight_line
-    indent = 20 if span else 24
-    call_shader = CALL_SHADER.format(
-        varying_loads="\n".join(code["varying_loads"]) or "                        pass",
-        input_loads="\n".join(inputs) or "                        pass",
-        shader_arguments=", ".join(arguments)).strip("\n")
-    shading = (SHADE_SPAN if span else SHADE_FRAGMENTS).format(
-        call_shader=call_shader,
-        stop_after_raster=_stop(variant, "raster", "continue", indent),
-        stop_after_fragment=_stop(variant, "fragment", "continue", indent)).strip("\n")
     setup_only = variant == "setup"
+    planes = PLANES.format(plane_setup="\n".join(code["setup"]) or "                        pass",
+                           stop_after_setup=_stop(variant, "setup", "break", 20)).strip("\n")
+    if quads:
+        lanes, arguments = _quad_lanes(program, code)
+        rows = QUAD_ROWS.format(
+            planes=planes, lanes="\n".join(lanes), shader_arguments=", ".join(arguments),
+            results=", ".join(f"lane{lane}_colour, lane{lane}_alive" for lane in range(4)),
+            writes="\n".join(_quad_writes()), setup_only_empty=" and planes_ready" if setup_only else "",
+            stop_after_raster=_stop(variant, "raster", "continue", 24),
+            stop_after_fragment=_stop(variant, "fragment", "continue", 24))
+    else:
+        inputs, arguments = _input_loads(program, 24)
+        arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
+        span = shader.straight_line
+        indent = 20 if span else 24
+        call_shader = CALL_SHADER.format(
+            varying_loads="\n".join(code["varying_loads"]) or "                        pass",
+            input_loads="\n".join(inputs) or "                        pass",
+            shader_arguments=", ".join(arguments)).strip("\n")
+        shading = (SHADE_SPAN if span else SHADE_FRAGMENTS).format(
+            call_shader=call_shader,
+            stop_after_raster=_stop(variant, "raster", "continue", indent),
+            stop_after_fragment=_stop(variant, "fragment", "continue", indent)).strip("\n")
+        rows = ROWS.format(planes=planes, shading=shading, interpolate="\n".join(code["interpolate"]) or
+                           "                        pass", setup_only_empty=" and planes_ready" if setup_only else "")
     return LOOP.format(
         parameters=interface.parameter_list,
-        shading=shading,
+        rows=rows.strip("\n"),
         uniform_loads=uniform_loads(program, shader, "    "),
         plane_defaults="\n".join(code["defaults"]) or "            pass",
-        plane_setup="\n".join(code["setup"]) or "                        pass",
         span_arrays="\n".join(code["span_arrays"]) or "        pass",
-        interpolate="\n".join(code["interpolate"]) or "                        pass",
         setup_only_skip=" or planes_ready" if setup_only else "",
-        setup_only_empty=" and planes_ready" if setup_only else "",
-        stop_after_setup=_stop(variant, "setup", "break", 20),
     )

@@ -94,6 +94,14 @@ def covered_span_narrow(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py
     return low, high
 
 
+@kernel
+def row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, last):
+    """The covered pixels of row py within first..last, by whichever of the two ways is quicker there."""
+    if last - first < NARROW:  # a few pixels: testing them beats dividing
+        return covered_span_narrow(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, last)
+    return covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, last)
+
+
 BAND_BITS = 4  # rows are dealt to threads in bands of 16
 
 

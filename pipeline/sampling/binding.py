@@ -130,7 +130,17 @@ def _pack(texture, state, fallback):
     for level, (offset, array) in enumerate(zip(offsets, texture._levels)):
         row = ts.LEVEL_TABLE + ts.LEVEL_FIELDS * level
         ints[row:row + ts.LEVEL_FIELDS] = (offset, array.shape[1], array.shape[0])
-    floats[ts.MIN_LOD], floats[ts.MAX_LOD] = state.min_lod, state.max_lod
+    # the lod state: Mesa keeps max(min lod, 0) (main/samplerobj.c:694, MAX2) and the max lod as given (709);
+    # llvmpipe derives its flags only when a lookup computes a lod, with a mip filter or different min and mag
+    # filters (lp_bld_sample.c:205-234); 15 = PIPE_MAX_TEXTURE_LEVELS - 1. moderngl sets no lod bias.
+    min_lod, max_lod = np.float32(state.min_lod), np.float32(state.max_lod)
+    min_lod = min_lod if min_lod > 0 else np.float32(0.0)
+    floats[ts.MIN_LOD], floats[ts.MAX_LOD], floats[ts.LOD_BIAS] = min_lod, max_lod, 0.0
+    if ints[ts.MIP_FILTER] != ts.MIP_NONE or ints[ts.MIN_FILTER] != ints[ts.MAG_FILTER]:
+        equal = min_lod == max_lod
+        ints[ts.MIN_MAX_LOD_EQUAL] = equal
+        ints[ts.APPLY_MIN_LOD] = not equal and min_lod > 0
+        ints[ts.APPLY_MAX_LOD] = not equal and max_lod < 15
     return TextureView(texels, ints, floats)
 
 

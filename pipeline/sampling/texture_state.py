@@ -24,12 +24,18 @@ TextureView.__doc__ = """A sampler's value while a shader runs, in both modes: t
  EIGHT_BIT,       # 1: llvmpipe's 8-bit (AoS) path filters this texture, else its float (SoA) path
  SWIZZLE_R, SWIZZLE_G, SWIZZLE_B, SWIZZLE_A,   # per channel of the result: a texel channel 0-3, ZERO or ONE
  BORDER_BITS_R, BORDER_BITS_G, BORDER_BITS_B, BORDER_BITS_A,   # an integer texture's border colour
- LEVEL_TABLE) = range(19)
+ # the sampler's lod state as llvmpipe derives it (lp_sampler_static_sampler_state, lp_bld_sample.c:205-234),
+ # all 0 when no lod is computed (mip filter NONE and the same min and mag filters): 1 if MIN_LOD == MAX_LOD
+ # (every lookup then has lod MIN_LOD), else whether MIN_LOD > 0 and whether MAX_LOD < 15 clamp the lod
+ MIN_MAX_LOD_EQUAL, APPLY_MIN_LOD, APPLY_MAX_LOD,
+ LEVEL_TABLE) = range(22)
 LEVEL_FIELDS = 3                     # per level: offset, width, height
 
 # the float fields
 (BORDER_R, BORDER_G, BORDER_B, BORDER_A,   # a float texture's border colour, as llvmpipe converts it
- MIN_LOD, MAX_LOD, LOD_BIAS, FLOAT_FIELDS) = range(8)
+ MIN_LOD, MAX_LOD,                         # as Mesa stores them: max(GL min lod, 0) and the GL max lod
+ LOD_BIAS,                                 # the sampler's lod bias (quantised to 1/256 by Mesa)
+ FLOAT_FIELDS) = range(8)
 
 NEAREST, LINEAR = 0, 1
 MIP_NONE, MIP_NEAREST, MIP_LINEAR = 0, 1, 2

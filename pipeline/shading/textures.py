@@ -1,7 +1,6 @@
 """The texture lookup functions (GLSL 3.30 section 8.7) on two-dimensional samplers: textureSize, texelFetch,
-texture and textureLod. texture() in a fragment shader needs derivatives for its level of detail; until the
-fragment stage computes them, a draw whose texture state needs one is refused (api/program.py), and texture()
-is textureLod(s, p, 0.0), what it means in a vertex shader. A sampler's value is the TextureView of the texture on its unit (pipeline.sampling);
+texture and textureLod. texture() in a vertex shader has level of detail 0; in a fragment shader, which then
+runs over 2x2 quads (compiler/quads.py), quad_rho2 and quad_texture compute it from the quad. A sampler's value is the TextureView of the texture on its unit (pipeline.sampling);
 the arithmetic is pipeline.sampling's, llvmpipe's. Each function is plain Python that Numba compiles unchanged;
 only the last step, making the gvec4 of the sampler's type (vec4, ivec4 or uvec4) with the texture's swizzle,
 has one implementation per texel type."""
@@ -11,7 +10,8 @@ from numba.extending import overload, register_jitable
 
 from ..sampling import float_path
 from ..sampling import texture_state as ts
-from ..sampling.filtering import integer_lookup, lookup
+from ..sampling import lod
+from ..sampling.filtering import integer_lookup, lookup, lookup_implicit
 from ..sampling.texel_fetch import level_size, texel_index
 from .componentwise import _dual
 from .types import ivec2, ivec4, uvec4, vec4
@@ -45,18 +45,18 @@ def _channels_overload(view, s, t, lod):
     return lambda view, s, t, lod: integer_lookup(view, s, t)
 
 
-def implicit_channels(view, s, t):
-    """channels() of a lookup whose level of detail the fragment stage gives (texture() there)."""
+def implicit_channels(view, s, t, rho2):
+    """channels() of a lookup whose level of detail comes from its quad (texture() in a fragment shader)."""
     if view.texels.dtype == np.float32:
-        return lookup(view, s, t, np.float32(0.0), False)
+        return lookup_implicit(view, s, t, rho2)
     return integer_lookup(view, s, t)
 
 
 @overload(implicit_channels)
-def _implicit_channels_overload(view, s, t):
+def _implicit_channels_overload(view, s, t, rho2):
     if view[0].dtype == types.float32:
-        return lambda view, s, t: lookup(view, s, t, np.float32(0.0), False)
-    return lambda view, s, t: integer_lookup(view, s, t)
+        return lambda view, s, t, rho2: lookup_implicit(view, s, t, rho2)
+    return lambda view, s, t, rho2: integer_lookup(view, s, t)
 
 
 def gvec4(view, r, g, b, a, inside=True):
@@ -109,11 +109,16 @@ def texture(sampler, p):
     return gvec4(sampler, r, g, b, a)
 
 
-def fragment_texture(sampler, p):
-    """texture() in a fragment shader (compiler/transform.py binds it there): an implicit level of detail, which
-    llvmpipe computes per 2x2 quad and which takes its 8-bit path whatever the filters. The emulator does not
-    compute derivatives yet: api/program.py refuses the texture states whose result would depend on them."""
-    r, g, b, a = implicit_channels(sampler, p.x, p.y)
+def quad_rho2(sampler, p0, p1, p2):
+    """The squared scale factor of a texture() in a fragment shader, from its quad's lanes 0, 1 and 2
+    (compiler/quads.py calls it; sampling.lod)."""
+    return lod.quad_rho2(sampler.ints, p0.x, p0.y, p1.x, p1.y, p2.x, p2.y)
+
+
+def quad_texture(sampler, p, rho2):
+    """texture() in a fragment shader, in one lane of its quad, whose rho2 quad_rho2 gave: an implicit level
+    of detail, per quad (sampling.filtering.lookup_implicit)."""
+    r, g, b, a = implicit_channels(sampler, p.x, p.y, rho2)
     return gvec4(sampler, r, g, b, a)
 
 
@@ -123,5 +128,5 @@ def textureLod(sampler, p, lod):
     return gvec4(sampler, r, g, b, a)
 
 
-for _function in (textureSize, texelFetch, texture, fragment_texture, textureLod):
+for _function in (textureSize, texelFetch, texture, quad_rho2, quad_texture, textureLod):
     _dual(_function)

@@ -145,6 +145,15 @@ def fragment_uvec_from_ivec_operands(v_color: vec3, *, cells: ivec2, mask: uvec2
     return vec4(v_color, float((cells & mask).x))  # line 145
 
 
+def fragment_assigns_sampler(v_color: vec3, *, tex: sampler2D) -> vec4:
+    chosen = tex  # line 149
+    return texture(chosen, v_color.xy)
+
+
+def vertex_takes_derivative(in_pos: vec3) -> {"v_color": vec3}:
+    return vec4(in_pos, 1.0), vec3(dFdx(in_pos.x))  # line 154
+
+
 MISTAKES = {
     "vertex_returns_too_few": (15, "returns 2 values, but its annotation makes it return 3: gl_Position, v_color, v_uv"),
     "vertex_returns_too_many": (19, "returns 3 values, but its annotation makes it return 2: gl_Position, v_color"),
@@ -174,4 +183,7 @@ MISTAKES = {
     "fragment_shifts_scalar_by_vector": (137, "int << ivec2: shift a vector by a scalar or by a vector of its size"),
     "fragment_modf_as_expression": (141, "modf gives two values: write fraction, whole = modf\\(x\\)"),
     "fragment_uvec_from_ivec_operands": (145, "ivec2 & uvec2: int and uint do not mix"),
+    "fragment_assigns_sampler": (149, "tex is a sampler2D: a sampler is a uniform, passed to the texture functions and "
+                                      "helpers, never assigned"),
+    "vertex_takes_derivative": (154, "dFdx\\(\\) is for fragment shaders"),
 }
