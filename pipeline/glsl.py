@@ -22,7 +22,7 @@ from .shading.relational import (all, any, equal, greaterThan, greaterThanEqual,
 from .shading.scalar import (abs, acos, asin, atan, ceil, clamp, cos, degrees, exp, exp2, floor, fma, fract,
                              inversesqrt, log, log2, max, min, mod, modf, pow, radians, round, roundEven, sign,
                              sin, smoothstep, sqrt, step, tan, trunc)
-from .shading.textures import texelFetch, texture, textureLod, textureSize
+from .shading.textures import texelFetch, texture, textureGrad, textureLod, textureProj, textureSize
 from .shading.types import (SAMPLER_TYPES, array, bvec2, bvec3, bvec4, float32, ivec2, ivec3, ivec4, mat2, mat3, mat4, struct, uint,
                             uvec2, uvec3, uvec4, vec2, vec3, vec4)
 
@@ -49,7 +49,8 @@ __all__ = [
     # derivatives (fragment shaders)
     "dFdx", "dFdy", "fwidth",
     # samplers and texture lookup
-    "sampler2D", "isampler2D", "usampler2D", "textureSize", "texelFetch", "texture", "textureLod",
+    "sampler2D", "isampler2D", "usampler2D", "textureSize", "texelFetch", "texture", "textureLod", "textureProj",
+    "textureGrad",
     # interpolation qualifiers and discard
     "smooth", "flat", "noperspective", "discard",
 ]

@@ -149,7 +149,10 @@ BUILTINS = {
     # texture lookup (8.7), two-dimensional so far
     **_declare(((("S2", "i"), "iv2"),), "textureSize"),
     **_declare(((("S2", "iv2", "i"), "G4"),), "texelFetch"),
-    **_declare(((("S2", "v2"), "G4"),), "texture"),
+    **_declare(((("S2", "v2"), "G4"), (("S2", "v2", "f"), "G4")), "texture"),
+    **_declare(((("S2", "v3"), "G4"), (("S2", "v4"), "G4"), (("S2", "v3", "f"), "G4"), (("S2", "v4", "f"), "G4")),
+               "textureProj"),
+    **_declare(((("S2", "v2", "v2", "v2"), "G4"),), "textureGrad"),
     **_declare(((("S2", "v2", "f"), "G4"),), "textureLod"),
 }
 

@@ -27,7 +27,8 @@ import ast
 from copy import deepcopy
 
 LANES = 4
-CROSS_LANE = ("dFdx", "dFdy", "fwidth", "texture")     # built-ins whose value in a lane reads the quad's others
+CROSS_LANE = ("dFdx", "dFdy", "fwidth", "texture", "textureProj")   # built-ins whose value in a lane reads the
+#                                                                     quad's others
 HELPER = "helper"            # what cross_lane() says of a call to a helper that makes cross-lane calls
 _DX = ((0, 1), (0, 1), (2, 3), (2, 3))                 # per lane: the lanes dFdx subtracts (minuend second)
 _DY = ((0, 2), (1, 3), (0, 2), (1, 3))
@@ -151,7 +152,7 @@ class QuadShader:
         lane_arguments = [ast.arg(self.lane(a.arg, k)) for k in range(LANES) for a in arguments.args
                           if a.arg in self.inputs]
         if self.helper:
-            results = [] if self.returns is None else [_name(r) for r in self.result]
+            results = [ast.Constant(None)] * LANES if self.returns is None else [_name(r) for r in self.result]
             body.append(ast.Return(ast.Tuple(results + [_name(n) for n in self.alive + self.killed], ast.Load())))
             lane_arguments = [ast.arg(n) for n in mask + self.alive + self.killed] + lane_arguments
         else:
@@ -389,15 +390,19 @@ class QuadShader:
                 [_name(n, False) for n in self.alive + self.killed]
             statements.append(ast.Assign([ast.Tuple(targets, ast.Store())], ast.Call(node.func, arguments, [])))
             return result
-        if builtin == "texture":
-            sampler, coordinate = node.args
+        if builtin in ("texture", "textureProj"):   # the quad's rho from lanes 0, 1 and 2 (lp_build_rho)
+            sampler, coordinate, *bias = node.args
+            if builtin == "textureProj":                # nir_lower_tex: the coordinates times 1 / q first
+                coordinate = _call(self.names["projected"], [coordinate])
             at, compute = self.materialize([self.in_lane(coordinate, k) for k in range(LANES)], "coordinate")
             statements += compute
-            rho, _ = self.materialize([None] * LANES, "rho")
-            statements.append(_assign(rho[0], _call(self.names["quad_rho2"], [
+            rho = self.names.fresh("rho")
+            statements.append(_assign(rho, _call(self.names["quad_rho2"], [
                 self.in_lane(sampler, 0), _name(at[0]), _name(at[1]), _name(at[2])])))
-            statements += [_assign(self.lane(result, k), _call(self.names["quad_texture"], [
-                self.in_lane(sampler, k), _name(at[k]), _name(rho[0])])) for k in range(LANES)]
+            lookup = "quad_texture_biased" if bias else "quad_texture"
+            statements += [_assign(self.lane(result, k), _call(self.names[lookup], [
+                self.in_lane(sampler, k), _name(at[k]), _name(rho), *(self.in_lane(b, k) for b in bias)]))
+                for k in range(LANES)]
             return result
         value, compute = self.materialize([self.in_lane(node.args[0], k) for k in range(LANES)], "value")
         statements += compute

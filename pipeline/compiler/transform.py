@@ -229,7 +229,8 @@ class _PipelineNames:
     OBJECTS = {"float32": np.float32, **{name: getattr(integer, name) for name in integer.__all__},
                **{name: cls for name, cls in shading_types.TYPES.items() if name not in shading_types.SCALAR_TYPES},
                **{name: getattr(glsl, name) for name in CALLED},      # the built-ins algebraic.py's rules call
-               "abs": glsl.abs, "quad_rho2": textures.quad_rho2, "quad_texture": textures.quad_texture}  # quads.py's
+               **{name: getattr(textures, name) for name in ("quad_rho2", "quad_texture", "quad_texture_biased",
+                                                             "projected")}, "abs": glsl.abs}          # quads.py's
 
     def __init__(self, namespace, functions, structs):
         self.taken = _names_in(namespace, functions)

@@ -927,6 +927,9 @@ class _Checker:
             raise self.error(node.lineno, f"{builtin.name}({', '.join(arguments)}): no such built-in; it takes "
                                           f"{builtin.describe_signatures()}")
         result, converted = found
+        if builtin.name in ("texture", "textureProj") and len(arguments) == 3 and self.kind == "vertex":
+            raise self.error(node.lineno, f"{builtin.name}() with a bias is for fragment shaders (GLSL 8.7: a vertex "
+                                          "shader's lookups have no implicit level of detail to bias)")
         if builtin.name in FRAGMENT_ONLY and self.kind == "vertex":
             raise self.error(node.lineno, f"{builtin.name}() is for fragment shaders (GLSL 8.8: derivatives come "
                                           "from the fragment stage's quads)")

@@ -11,10 +11,10 @@ from numba.extending import overload, register_jitable
 from ..sampling import float_path
 from ..sampling import texture_state as ts
 from ..sampling import lod
-from ..sampling.filtering import integer_lookup, lookup, lookup_implicit
+from ..sampling.filtering import integer_lookup, lookup, lookup_biased, lookup_gradient, lookup_implicit
 from ..sampling.texel_fetch import level_size, texel_index
 from .componentwise import _dual
-from .types import ivec2, ivec4, uvec4, vec4
+from .types import _ONE, ivec2, ivec4, uvec4, vec2, vec3, vec4
 
 
 
@@ -57,6 +57,32 @@ def _implicit_channels_overload(view, s, t, rho2):
     if view[0].dtype == types.float32:
         return lambda view, s, t, rho2: lookup_implicit(view, s, t, rho2)
     return lambda view, s, t, rho2: integer_lookup(view, s, t)
+
+
+def biased_channels(view, s, t, rho2, bias):
+    if view.texels.dtype == np.float32:
+        return lookup_biased(view, s, t, rho2, bias)
+    return integer_lookup(view, s, t)
+
+
+@overload(biased_channels)
+def _biased_channels_overload(view, s, t, rho2, bias):
+    if view[0].dtype == types.float32:
+        return lambda view, s, t, rho2, bias: lookup_biased(view, s, t, rho2, bias)
+    return lambda view, s, t, rho2, bias: integer_lookup(view, s, t)
+
+
+def gradient_channels(view, s, t, dsdx, dtdx, dsdy, dtdy):
+    if view.texels.dtype == np.float32:
+        return lookup_gradient(view, s, t, dsdx, dtdx, dsdy, dtdy)
+    return integer_lookup(view, s, t)
+
+
+@overload(gradient_channels)
+def _gradient_channels_overload(view, s, t, dsdx, dtdx, dsdy, dtdy):
+    if view[0].dtype == types.float32:
+        return lambda view, s, t, dsdx, dtdx, dsdy, dtdy: lookup_gradient(view, s, t, dsdx, dtdx, dsdy, dtdy)
+    return lambda view, s, t, dsdx, dtdx, dsdy, dtdy: integer_lookup(view, s, t)
 
 
 def gvec4(view, r, g, b, a, inside=True):
@@ -122,11 +148,49 @@ def quad_texture(sampler, p, rho2):
     return gvec4(sampler, r, g, b, a)
 
 
+def quad_texture_biased(sampler, p, rho2, bias):
+    """texture(s, p, bias) in a fragment shader: its quad's rho2, then a level of detail per pixel
+    (sampling.filtering.lookup_biased)."""
+    r, g, b, a = biased_channels(sampler, p.x, p.y, rho2, bias)
+    return gvec4(sampler, r, g, b, a)
+
+
+@register_jitable
+def _project(s, t, q):
+    inverse = _ONE / q
+    return vec2(s * inverse, t * inverse)
+
+
+def projected(p):
+    """textureProj's coordinates: p.xy times 1 / q, q the last component of a vec3 or vec4 (nir_lower_tex's
+    projector, a reciprocal then a multiply)."""
+    return _project(p.x, p.y, p.z if isinstance(p, vec3) else p.w)
+
+
+@overload(projected)
+def _projected_overload(p):
+    if p.n == 3:
+        return lambda p: _project(p.x, p.y, p.z)
+    return lambda p: _project(p.x, p.y, p.w)
+
+
+def textureProj(sampler, p):
+    """texture() at p.xy / q, q the last component of p (vec3 or vec4); in a vertex shader, level of detail 0."""
+    return texture(sampler, projected(p))
+
+
+def textureGrad(sampler, p, dPdx, dPdy):
+    """The texture filtered at p with the level of detail of the derivatives dPdx and dPdy (per pixel)."""
+    r, g, b, a = gradient_channels(sampler, p.x, p.y, dPdx.x, dPdx.y, dPdy.x, dPdy.y)
+    return gvec4(sampler, r, g, b, a)
+
+
 def textureLod(sampler, p, lod):
     """The texture filtered at p with level of detail lod."""
     r, g, b, a = channels(sampler, p.x, p.y, lod)
     return gvec4(sampler, r, g, b, a)
 
 
-for _function in (textureSize, texelFetch, texture, quad_rho2, quad_texture, textureLod):
+for _function in (textureSize, texelFetch, texture, quad_rho2, quad_texture, quad_texture_biased, textureProj,
+                  textureGrad, textureLod):
     _dual(_function)

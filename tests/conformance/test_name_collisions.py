@@ -5,8 +5,8 @@ shader-toy author reaches for first) draw byte for byte as llvmpipe draws their 
 Every identifier comes from the generated source itself, so a template that gains a local is covered
 without editing this test. Attributes are bound in the vertex loop, so each identifier of the vertex loop
 and of the module is an attribute once; each identifier is a varying once and a uniform (of both shaders)
-once. Programs alternate between straight-line shading (over spans) and shading with a branch
-(fragment by fragment), the two fragment-loop paths."""
+once. Programs take turns at straight-line shading (over spans), shading with a branch (fragment by fragment)
+and shading with a derivative (over 2x2 quads): the three fragment-loop paths."""
 import ast
 import importlib.util
 import keyword
@@ -17,7 +17,7 @@ import pytest
 from pipeline.compiler import kernel_module
 from pipeline.compiler.link import link
 from pipeline.tools.scene import is_emulator, render_both
-from tests.shaders_for_tests import straight_line, with_branch
+from tests.shaders_for_tests import straight_line, with_branch, with_derivative
 
 COMMON = {"t", "time", "width", "height", "color", "depth", "scale", "row", "x", "y", "i", "n", "mode", "start",
           "end", "count", "viewport"}
@@ -51,12 +51,12 @@ def _testable(name):
 
 
 def generated_identifiers():
-    """(identifiers of the vertex loop and the module, identifiers of the whole generated module), for both
-    fragment-loop paths."""
+    """(identifiers of the vertex loop and the module, identifiers of the whole generated module), for the
+    three fragment-loop paths."""
     vertex_scope, everything = set(), set()
-    for shaders in (straight_line, with_branch):
+    for shaders, quads in ((straight_line, False), (with_branch, False), (with_derivative, True)):
         program = link(shaders.vertex, shaders.fragment)
-        tree = ast.parse(kernel_module._module_source(program, "0" * 24, "output"))
+        tree = ast.parse(kernel_module._module_source(program, "0" * 24, "output", quads))
         names = lambda node: {n.id for n in ast.walk(node) if isinstance(n, ast.Name)} | {
             a.arg for n in ast.walk(node) if isinstance(n, ast.FunctionDef) for a in n.args.args} | {
             (alias.asname or alias.name).split(".")[0] for n in ast.walk(node)
@@ -80,7 +80,7 @@ def _chunks(names, size):
 
 
 def _programs():
-    """(attributes, varyings, uniforms, branch) of each program, until every identifier has been each."""
+    """(attributes, varyings, uniforms, shading) of each program, until every identifier has been each."""
     vertex_names, all_names = generated_identifiers()
     attribute_sets = _chunks(vertex_names, ATTRIBUTES_PER_PROGRAM)
     not_yet_varyings = list(all_names)
@@ -97,10 +97,11 @@ def _programs():
         while name in roles[j][0] or name in roles[j][1]:
             j = (j + 1) % len(roles)
         uniforms[j].append(name)
-    return [(a, v, u, j % 2 == 1) for j, ((a, v), u) in enumerate(zip(roles, uniforms))], all_names
+    return [(a, v, u, ("straight", "branch", "quads")[j % 3]) for j, ((a, v), u) in enumerate(zip(roles, uniforms))], \
+        all_names
 
 
-def _sources(attributes, varyings, uniforms, branch):
+def _sources(attributes, varyings, uniforms, shading):
     """The Python shaders and their GLSL twin: the same arithmetic, in the same order."""
     position, floats = attributes[0], attributes[1:]
     carried = varyings[:-1]   # varying k carries an attribute; the last one the vertex shader's uniform sum
@@ -121,8 +122,10 @@ def _sources(attributes, varyings, uniforms, branch):
         "-> vec4:",
         f"    r = ({carried_sum}) * 0.03125 + gl_FragCoord.x * 0.001953125",
     ]
-    if branch:
+    if shading == "branch":
         python += [f"    if {carried[0]} > 0.25:", "        r = r * 0.5"]
+    if shading == "quads":
+        python += ["    r = r + dFdx(r) * 0.5"]
     python += [f"    return vec4(r, ({uniform_sum}) * 0.5, {total} * 0.5, 1.0)", ""]
     glsl_uniforms = "".join(f"uniform float {u};\n" for u in uniforms)
     vertex_glsl = ("#version 330\n" + f"in vec2 {position};\n" + "".join(f"in float {a};\n" for a in floats)
@@ -133,7 +136,8 @@ def _sources(attributes, varyings, uniforms, branch):
     fragment_glsl = ("#version 330\n" + glsl_uniforms + "".join(f"in float {v};\n" for v in varyings)
                      + "out vec4 f_color;\nvoid main() {\n"
                      + f"    float r = ({carried_sum}) * 0.03125 + gl_FragCoord.x * 0.001953125;\n"
-                     + (f"    if ({carried[0]} > 0.25) r = r * 0.5;\n" if branch else "")
+                     + (f"    if ({carried[0]} > 0.25) r = r * 0.5;\n" if shading == "branch" else "")
+                     + ("    r = r + dFdx(r) * 0.5;\n" if shading == "quads" else "")
                      + f"    f_color = vec4(r, ({uniform_sum}) * 0.5, {total} * 0.5, 1.0);\n}}\n")
     return "\n".join(python), vertex_glsl, fragment_glsl
 
@@ -150,8 +154,8 @@ def test_every_generated_identifier_is_tested():
 @pytest.mark.gl
 @pytest.mark.parametrize("index", range(len(_programs()[0])))
 def test_user_names_draw_as_llvmpipe(index, tmp_path):
-    attributes, varyings, uniforms, branch = _programs()[0][index]
-    python, vertex_glsl, fragment_glsl = _sources(attributes, varyings, uniforms, branch)
+    attributes, varyings, uniforms, shading = _programs()[0][index]
+    python, vertex_glsl, fragment_glsl = _sources(attributes, varyings, uniforms, shading)
     path = tmp_path / f"collision_shaders_{index}.py"
     path.write_text(python)
     spec = importlib.util.spec_from_file_location(f"collision_shaders_{index}", path)
