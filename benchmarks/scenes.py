@@ -105,6 +105,50 @@ def many_draws(ctx, size=(1024, 768), draws=1000):
     return frame, len(indices) // 3 * draws, size[0] * size[1]
 
 
+def _floor(ctx, size, shader, texture_size=256):
+    """A plane to the horizon filling the lower half of the frame, textured with a mipmapped checkerboard of
+    texture_size^2 texels; the far half of the frame a sky of the same plane seen from below."""
+    prog = library_program(ctx, shader)
+    rows = np.array([(-40, -1, 1, 0, 0), (40, -1, 1, 1, 0), (40, -1, -80, 1, 1),
+                     (-40, -1, 1, 0, 0), (40, -1, -80, 1, 1), (-40, -1, -80, 0, 1)], "f4")
+    rows = np.concatenate([rows, rows * np.array([1, -1, 1, 1, 1], "f4")[None, :]])
+    normals = np.tile(np.array([0, 1, 0], "f4"), (len(rows), 1))
+    normals[6:] *= -1
+    y, x = np.mgrid[0:texture_size, 0:texture_size]
+    texels = np.stack([(x // 16 + y // 16) % 2 * 180 + 40, x * 255 // texture_size, y * 255 // texture_size,
+                       np.full_like(x, 255)], axis=-1).astype("u1")
+    texture = ctx.texture((texture_size, texture_size), 4, texels.tobytes())
+    texture.build_mipmaps()
+    projection = perspective(60, size[0] / size[1], 0.1, 100.0)
+    prog["mvp"].write(column_major(projection))
+    if shader == "textured":
+        prog["tint"].value = (1.0, 1.0, 1.0, 1.0)
+        prog["uv_transform"].value = (40.0, 40.0, 0.0, 0.0)
+        content = [(ctx.buffer(rows.tobytes()), "3f 2f", "in_pos", "in_uv")]
+    else:
+        prog["model"].write(column_major(np.identity(4)))
+        prog["normal_matrix"].write(np.identity(3, "f4").tobytes())
+        prog["uv_scale"].value = 40.0
+        prog["bump_height"].value = 0.02
+        prog["light_dir"].value = (0.3, 0.8, 0.5)
+        prog["eye_pos"].value = (0.0, 0.0, 0.0)
+        prog["shininess"].value = 16.0
+        content = [(ctx.buffer(np.concatenate([rows[:, :3], normals, rows[:, 3:]], 1).astype("f4").tobytes()),
+                    "3f 3f 2f", "in_pos", "in_normal", "in_uv")]
+    vao = ctx.vertex_array(prog, content)
+    fbo = ctx.simple_framebuffer(size)
+
+    def frame():
+        fbo.use()
+        texture.use(0)
+        ctx.enable(DEPTH_TEST)
+        fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        vao.render()
+        return fbo.read(components=4)
+
+    return frame, 4, size[0] * size[1]
+
+
 SCENES = {
     "triangle-bound: 1M-triangle sphere, 1024x1024": lambda ctx: _sphere_grid(ctx, (1024, 1024), 500, 1),
     "balanced: 16 x 20k-triangle spheres, 1920x1080": lambda ctx: _sphere_grid(ctx, (1920, 1080), 71, 4),
@@ -113,4 +157,6 @@ SCENES = {
     "many draws: 1000 x 144-triangle mesh, 1024x768": lambda ctx: many_draws(ctx),
     "large framebuffer: 4 spheres, 3840x2160": lambda ctx: _sphere_grid(ctx, (3840, 2160), 40, 2),
     "per-pixel lit: 4 Blinn-Phong spheres, 1920x1080": lambda ctx: _sphere_grid(ctx, (1920, 1080), 40, 2, "lit"),
+    "textured: trilinear 256x256 to the horizon, 1920x1080": lambda ctx: _floor(ctx, (1920, 1080), "textured"),
+    "derivatives: bump-mapped planes, 1920x1080": lambda ctx: _floor(ctx, (1920, 1080), "bump_mapped"),
 }

@@ -17,6 +17,7 @@ SUBCOMMANDS = {
     "fuzz": ("pipeline.tools.fuzz", "draw random scenes on both and shrink any that differ"),
     "fuzz-shaders": ("pipeline.tools.shader_fuzz", "compile, refuse and draw random shader programs in one process"),
     "fuzz-expressions": ("pipeline.tools.expression_fuzz", "random expressions on both pipelines and in debug mode, bit for bit"),
+    "fuzz-textures": ("pipeline.tools.texture_fuzz", "random textures, states and lookups on both pipelines and in debug mode, bit for bit"),
     "glsl": ("pipeline.tools.translate", "print the GLSL translation of a pair of Python shaders"),
 }
 

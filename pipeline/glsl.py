@@ -19,9 +19,9 @@ from .shading.matrices import determinant, inverse, matrixCompMult, outerProduct
 from .shading.qualifiers import discard, flat, noperspective, smooth
 from .shading.relational import (all, any, equal, greaterThan, greaterThanEqual, isinf, isnan, lessThan,
                                  lessThanEqual, mix, not_, notEqual)
-from .shading.scalar import (abs, acos, asin, atan, ceil, clamp, cos, degrees, exp, exp2, floor, fma, fract,
-                             inversesqrt, log, log2, max, min, mod, modf, pow, radians, round, roundEven, sign,
-                             sin, smoothstep, sqrt, step, tan, trunc)
+from .shading.scalar import (abs, acos, acosh, asin, asinh, atan, atanh, ceil, clamp, cos, cosh, degrees, exp, exp2,
+                             floor, fma, fract, inversesqrt, log, log2, max, min, mod, modf, pow, radians, round,
+                             roundEven, sign, sin, sinh, smoothstep, sqrt, step, tan, tanh, trunc)
 from .shading.textures import texelFetch, texture, textureGrad, textureLod, textureProj, textureSize
 from .shading.types import (SAMPLER_TYPES, array, bvec2, bvec3, bvec4, float32, ivec2, ivec3, ivec4, mat2, mat3, mat4, struct, uint,
                             uvec2, uvec3, uvec4, vec2, vec3, vec4)
@@ -33,7 +33,8 @@ __all__ = [
     "float32", "uint", "vec2", "vec3", "vec4", "ivec2", "ivec3", "ivec4", "uvec2", "uvec3", "uvec4", "bvec2", "bvec3",
     "bvec4", "mat2", "mat3", "mat4", "array", "struct",
     # angle and trigonometry
-    "radians", "degrees", "sin", "cos", "tan", "asin", "acos", "atan",
+    "radians", "degrees", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "asinh", "acosh",
+    "atanh",
     # exponential
     "pow", "exp", "log", "exp2", "log2", "sqrt", "inversesqrt",
     # common

@@ -48,16 +48,16 @@ RULES = (
     ("a + 0.0", "a"),
     ("a * 0.0", "0.0"),
     ("a * -1.0", "-a"),
+    ("-a * b", "-(a * b)"),                           # nir_opt_algebraic.py: negation up multiplication chains
     ("0.0 - a", "-a"),                                # GLSL IR first: so cross(vec3(0.0), v) is -0.0
     ("a - 0.0", "a"),
     ("a - a", "0.0"),
     ("(a + b) - a", "b"),
     ("a + (b - a)", "b"),
-    # exponentials and logarithms of each other (nir_opt_algebraic.py; GLSL IR's opt_algebraic for exp and log)
+    # exponentials and logarithms of each other (nir_opt_algebraic.py; GLSL IR's exp(log(a)) and log(exp(a)) come
+    # out the same through exp and log written out, as 1 / log2(e) * log2(e) is 1.0 in float32)
     ("exp2(log2(a))", "a"),
     ("log2(exp2(a))", "a"),
-    ("exp(log(a))", "a"),
-    ("log(exp(a))", "a"),
     ("log2(1.0 / a)", "-log2(a)"),
     ("log2(inversesqrt(a))", "-0.5 * log2(a)"),
     ("log2(pow(a, b))", "b * log2(a)"),
@@ -77,6 +77,7 @@ RULES = (
     ("(a - C) + K", "a + (K - C)"),
     ("(a - C) - K", "a - (C + K)"),
     ("K - (a + C)", "(K - C) - a"),
+    ("K - (a - C)", "(K + C) - a"),
     ("K * (a * C)", "a * (K * C)"),
     # a sum of two products and a third term: the term added to the first product (#1227)
     ("(p + q) + r", "(p + r) + q"),
@@ -95,22 +96,54 @@ class Rule:
     search: ast.expr
     replace: ast.expr
     text: str
+    commutative: dict       # id of each commutative operation of `search` -> its index (nir_algebraic.py)
+    flips: int              # how many: the matcher tries 2**flips orders of their operands
 
 
 def _parse(text):
     return ast.parse(text, mode="eval").body
 
 
-COMPILED_RULES = tuple(Rule(_parse(search), _parse(replace), f"{search} -> {replace}") for search, replace in RULES)
+def _commutative_operations(pattern):
+    """nir_algebraic.py's __index_comm_exprs: the pattern's commutative operations whose two operands differ,
+    numbered depth first from the root; nir_search.c then tries the orders of their operands as the bits of
+    0, 1, 2, ...: bit i swaps operation i's operands."""
+    found = {}
+
+    def number(node, base):
+        count = 0
+        if isinstance(node, ast.BinOp) and isinstance(node.op, _COMMUTATIVE) and \
+                ast.dump(node.left) != ast.dump(node.right):
+            found[id(node)] = base
+            count = 1
+        children = [node.left, node.right] if isinstance(node, ast.BinOp) else [node.operand] if isinstance(
+            node, ast.UnaryOp) else list(node.args) if isinstance(node, ast.Call) else []
+        for child in children:
+            count += number(child, base + count)
+        return count
+
+    return found, number(pattern, 0)
+
+
+def _rule(search, replace):
+    pattern = _parse(search)
+    return Rule(pattern, _parse(replace), f"{search} -> {replace}", *_commutative_operations(pattern))
+
+
+COMPILED_RULES = tuple(_rule(search, replace) for search, replace in RULES)
 # the built-ins the replacements call, which the rewritten code must reach under names of the pipeline's own
 CALLED = sorted({node.func.id for rule in COMPILED_RULES for node in ast.walk(rule.replace)
-                 if isinstance(node, ast.Call)} | {"sqrt", "mix", "dot", "inversesqrt"})   # for built-ins written out
+                 if isinstance(node, ast.Call)} | {"sqrt", "mix", "dot", "inversesqrt", "exp", "exp2", "log", "log2", "min",
+                                                   "max", "sign", "abs"})   # for built-ins written out
 _FLOAT_TYPES = ("float", "vec2", "vec3", "vec4")
 _TYPE, _BLOCK = "pipeline_type", "pipeline_block"     # attributes of the nodes: their types, a mix call's block
 # GLSL IR runs before NIR: its `0 - a -> -a` sees the zeros of the source and of its own rules (x - x of one
 # expression written twice; cross(vec3(0.0), v) is -0.0), not those only NIR finds (x*y - y*x, equal only to its
 # commutative value numbering: cross(v, v)); NIR folds those as constants (0.0 - 0.0 is +0.0). Measured.
 _NIR = "pipeline_nir_constant"
+_HYPERBOLIC = ("sinh", "cosh", "tanh", "asinh", "acosh", "atanh")
+_LOG2E = np.float32(1.4426950408889634)          # glsl_to_nir's nir_fmul_imm(M_LOG2E), and 1 / M_LOG2E
+_LN2 = np.float32(1.0 / 1.4426950408889634)
 _GLSL_IR_ONLY = {"0.0 - a -> -a"}
 
 
@@ -125,6 +158,7 @@ class Algebraic(ast.NodeTransformer):
     def __init__(self, types, builtin_name, names, module_values):
         self.types, self.names, self.module_values = types, names, module_values
         self.rule_needs_once = False
+        self.commutative, self.flips = {}, 0      # the rule being matched: its operations' operand orders
         own = {names[stem]: stem for stem in (*CALLED, "vec2", "vec3", "vec4")}       # the replacements' calls
         self.builtin_name = lambda call: own.get(getattr(call.func, "id", None)) or builtin_name(call)
 
@@ -186,6 +220,10 @@ class Algebraic(ast.NodeTransformer):
                 return self.call("vec3", components, "vec3", node)
         if name == "mix" and self.type_of(node.args[2]) in _FLOAT_TYPES:
             return self.mix(node, *node.args)
+        if name in _HYPERBOLIC and self.float_typed(node):
+            return self.hyperbolic(name, node, node.args[0])
+        if name in ("exp", "log") and self.float_typed(node) and self.rewrite(self.copy(node)) is None:
+            return self.natural(name, node, node.args[0])
         if name in ("reflect", "normalize", "faceforward") and self.type_of(node) in _FLOAT_TYPES[1:] and all(
                 self.writable(argument, node) for argument in node.args):
             return self.geometric(name, node, *node.args)
@@ -208,6 +246,45 @@ class Algebraic(ast.NodeTransformer):
             product = self.new(ast.BinOp(left[k], ast.Mult(), right[k]), "float", node)
             total = product if total is None else self.new(ast.BinOp(total, ast.Add(), product), "float", node)
         return total if name == "dot" else self.call("sqrt", [total], "float", node)
+
+    def natural(self, name, node, a):
+        """glsl_to_nir's exp and log (after GLSL IR's rules, which see them first): exp2(a * log2(e)) and
+        log2(a) * (1 / log2(e)), the constants rounded to float32, so that NIR's rules see the products."""
+        type_ = self.type_of(node)
+        if name == "exp":
+            return self.call("exp2", [self.new(ast.BinOp(a, ast.Mult(), self.number(_LOG2E, node)), type_, node)],
+                             type_, node)
+        return self.new(ast.BinOp(self.call("log2", [a], type_, node), ast.Mult(), self.number(_LN2, node)), type_,
+                        node)
+
+    def hyperbolic(self, name, node, x):
+        """sinh ... atanh as Mesa's GLSL compiler writes them (builtin_functions.cpp _sinh ... _atanh)."""
+        type_ = self.type_of(node)
+        operation = lambda left, op, right: self.new(ast.BinOp(left, op, right), type_, node)
+        call = lambda stem, *arguments: self.call(stem, list(arguments), type_, node)
+        copy = self.copy
+        if name in ("sinh", "cosh", "tanh"):
+            t = call("min", call("max", x, self.number(-10.0, node)), self.number(10.0, node)) if name == "tanh" else x
+            rising = lambda: call("exp", copy(t))
+            falling = lambda: call("exp", self.new(ast.UnaryOp(ast.USub(), copy(t)), type_, node))
+            if name == "tanh":
+                return operation(operation(rising(), ast.Sub(), falling()), ast.Div(),
+                                 operation(rising(), ast.Add(), falling()))
+            return operation(self.number(0.5, node), ast.Mult(),
+                             operation(rising(), ast.Sub() if name == "sinh" else ast.Add(), falling()))
+        if name in ("asinh", "acosh"):
+            root = call("sqrt", operation(operation(copy(x), ast.Mult(), copy(x)),
+                                          ast.Add() if name == "asinh" else ast.Sub(), self.number(1.0, node)))
+            if name == "acosh":
+                return call("log", operation(copy(x), ast.Add(), root))
+            return operation(call("sign", copy(x)), ast.Mult(), call("log", operation(call("abs", copy(x)), ast.Add(),
+                                                                                      root)))
+        return operation(self.number(0.5, node), ast.Mult(), call("log", operation(
+            operation(self.number(1.0, node), ast.Add(), copy(x)), ast.Div(),
+            operation(self.number(1.0, node), ast.Sub(), copy(x)))))
+
+    def number(self, value, where):
+        return self.new(ast.Constant(float(np.float32(value))), "float", where)
 
     def known_constants(self, function):
         """Names whose value is a known number, as Mesa propagates constants (do_constant_propagation,
@@ -418,7 +495,12 @@ class Algebraic(ast.NodeTransformer):
             if rule.text in _GLSL_IR_ONLY and from_nir:
                 continue
             self.rule_needs_once = rule.text in _INNER_USED_ONCE
-            bound = self.match(rule.search, node, {})
+            bound = None
+            self.commutative = rule.commutative
+            for self.flips in range(1 << rule.flips):          # nir_search.c: the first order that matches
+                bound = self.match(rule.search, node, {})
+                if bound is not None:
+                    break
             if bound is not None:
                 replacement = self.build(rule.replace, bound, node)
                 if isinstance(replacement, ast.Constant) and self.type_of(node) != "float":   # a * 0.0 of a vec3
@@ -474,15 +556,16 @@ class Algebraic(ast.NodeTransformer):
         if isinstance(pattern, ast.BinOp):
             if not (isinstance(node, ast.BinOp) and type(node.op) is type(pattern.op)):
                 return None
-            orders = [(node.left, node.right)]
-            if isinstance(pattern.op, _COMMUTATIVE):
-                orders.append((node.right, node.left))
-            for left, right in orders:
-                found = self.match(pattern.left, left, bound)
-                found = None if found is None else self.match(pattern.right, right, found)
-                if found is not None:
-                    return found
-            return None
+            left, right = node.left, node.right
+            index = self.commutative.get(id(pattern))
+            if index is not None and self.flips >> index & 1:     # this order of the operands (rewrite())
+                left, right = right, left
+            found = self.match(pattern.left, left, bound)
+            return None if found is None else self.match(pattern.right, right, found)
+        if isinstance(pattern, ast.UnaryOp):
+            if not (isinstance(node, ast.UnaryOp) and type(node.op) is type(pattern.op)):
+                return None
+            return self.match(pattern.operand, node.operand, bound)
         if isinstance(pattern, ast.Call):
             if not (isinstance(node, ast.Call) and self.builtin_name(node) == pattern.func.id
                     and len(node.args) == len(pattern.args)):

@@ -102,7 +102,8 @@ _T2 = ((("T", "T"), "T"),)
 
 BUILTINS = {
     # angle and trigonometry (8.1), exponential (8.2): componentwise
-    **_declare(_T1, "radians", "degrees", "sin", "cos", "tan", "asin", "acos",
+    **_declare(_T1, "radians", "degrees", "sin", "cos", "tan", "asin", "acos", "sinh", "cosh", "tanh", "asinh",
+               "acosh", "atanh",
                "exp", "log", "exp2", "log2", "sqrt", "inversesqrt"),
     **_declare(_T1 + _T2, "atan"),
     **_declare(_T2, "pow"),

@@ -10,7 +10,7 @@ from .integer import int_abs, int_clamp, int_max, int_min, int_sign
 from .llvmpipe_math import (_ceil, _fabs, _fdiv, _floor, _rint, _s_acos_nir, _s_asin_nir, _s_atan_nir, _s_atan2_nir,
                             _s_cos_lp, _s_exp2_lp, _s_exp_lp, _s_log2_lp, _s_log_lp, _s_pow_lp, _s_sin_lp,
                             _s_tan_lp, _sqrt, _trunc)
-from .types import _F32, _ONE, _THREE, _TWO, _ZERO
+from .types import _F32, _HALF as _HALF_F, _ONE, _THREE, _TWO, _ZERO
 
 
 @register_jitable
@@ -83,6 +83,26 @@ def _s_smoothstep(e0, e1, x):
     return t * (t * (_THREE - _TWO * t))          # Mesa builtin order (measured)
 
 
+# The hyperbolic functions as Mesa's GLSL compiler writes them (builtin_functions.cpp _sinh ... _atanh), from the
+# ports above
+_TEN = _F32(10.0)
+_MINUS_TEN = _F32(-10.0)
+
+
+def _s_sinh(x): return _HALF_F * (_s_exp_lp(x) - _s_exp_lp(-x))
+def _s_cosh(x): return _HALF_F * (_s_exp_lp(x) + _s_exp_lp(-x))
+
+
+def _s_tanh(x):
+    t = _s_min(_s_max(x, _MINUS_TEN), _TEN)      # [-10, 10]: beyond, e^-t vanishes next to e^t
+    return _fdiv(_s_exp_lp(t) - _s_exp_lp(-t), _s_exp_lp(t) + _s_exp_lp(-t))
+
+
+def _s_asinh(x): return _s_sign(x) * _s_log_lp(_fabs(x) + _sqrt(x * x + _ONE))
+def _s_acosh(x): return _s_log_lp(x + _sqrt(x * x - _ONE))
+def _s_atanh(x): return _HALF_F * _s_log_lp(_fdiv(_ONE + x, _ONE - x))
+
+
 radians = _componentwise("radians", _s_radians, 1)
 degrees = _componentwise("degrees", _s_degrees, 1)
 # Defaults = best measured match to llvmpipe (notes/glsl-arithmetic.md):
@@ -100,6 +120,12 @@ exp2 = _componentwise("exp2", _s_exp2_lp, 1)     # ported lp_build_exp2: bit-exa
 log2 = _componentwise("log2", _s_log2_lp, 1)     # ported lp_build_log2_safe: bit-exact
 sqrt = _componentwise("sqrt", _s_sqrt, 1)
 inversesqrt = _componentwise("inversesqrt", _s_inversesqrt, 1)
+sinh = _componentwise("sinh", _s_sinh, 1)
+cosh = _componentwise("cosh", _s_cosh, 1)
+tanh = _componentwise("tanh", _s_tanh, 1)
+asinh = _componentwise("asinh", _s_asinh, 1)
+acosh = _componentwise("acosh", _s_acosh, 1)
+atanh = _componentwise("atanh", _s_atanh, 1)
 abs = _componentwise("abs", _s_abs, 1, integer=int_abs)
 sign = _componentwise("sign", _s_sign, 1, integer=int_sign)
 floor = _componentwise("floor", _s_floor, 1)

@@ -31,7 +31,7 @@ from __future__ import annotations
 import base64
 import json
 import traceback
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -414,7 +414,8 @@ def _draw_case(ctx, programs, case, slot, skip):
         if band == 0:
             corners = case.corners[[0, 1, 2, 0, 2, 3]]
             made.append(ctx.buffer(corners.tobytes()))
-            vao = ctx.vertex_array(programs.implicit, [(made[-1], "4f 2f", "in_pos", "in_uv")])
+            made.append(ctx.vertex_array(programs.implicit, [(made[-1], "4f 2f", "in_pos", "in_uv")]))
+            vao = made[-1]
         else:
             vao = programs.quads[band]
         program = vao.program
@@ -440,7 +441,8 @@ def draw_batch(ctx, programs, cases, skip=frozenset()):
     """Draws `cases` (None: an empty slot) one above the other, without the (slot, band)s in `skip`. Returns
     (uint8 pixels (rows, CASE_SIZE, 4), bottom row first; {(slot, band): message} of the refused bands)."""
     height = CASE_SIZE * len(cases)
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer((CASE_SIZE, height))])
+    colour = ctx.renderbuffer((CASE_SIZE, height))
+    fbo = ctx.framebuffer(color_attachments=[colour])
     fbo.use()
     fbo.clear(0.0, 0.0, 0.0, 0.0)
     where = np.zeros((height, LOOKUPS_PER_ROW, 4), np.float32)
@@ -460,7 +462,7 @@ def draw_batch(ctx, programs, cases, skip=frozenset()):
             refused.update({(slot, band): message
                             for band, message in _draw_case(ctx, programs, case, slot, skip).items()})
     pixels = np.frombuffer(fbo.read(components=4), np.uint8).reshape(height, CASE_SIZE, 4).copy()
-    for thing in made + [fbo]:
+    for thing in made + [fbo, colour]:
         thing.release()
     return pixels, refused
 
@@ -584,30 +586,31 @@ def reproducer_source(case, slot, bands):
             "    return draw_batch(ctx, Programs(ctx, sys.modules[__name__]), [None] * SLOT + [CASE])[0]\n")
 
 
+def _per_band():
+    return dict.fromkeys(range(len(BANDS)), 0)
+
+
 @dataclass
 class Campaign:
     cases: int = 0
-    lookups: dict = None        # band -> lookups compared with llvmpipe
-    debugged: dict = None       # band -> lookups compared with debug mode
-    refused: dict = None        # band -> bands refused
-    refusals: dict = None       # message -> count
-    differences: list = None
-
-    def __post_init__(self):
-        self.lookups, self.debugged, self.refused = ({b: 0 for b in range(4)} for _ in range(3))
-        self.refusals, self.differences = {}, []
+    lookups: dict = field(default_factory=_per_band)      # band -> lookups compared with llvmpipe
+    debugged: dict = field(default_factory=_per_band)     # band -> lookups compared with debug mode
+    refused: dict = field(default_factory=_per_band)      # band -> bands the emulator refused
+    refusals: dict = field(default_factory=dict)          # refusal message -> bands
+    differences: list = field(default_factory=list)
 
 
-def run_campaign(cases, seed, per_program, folder, debug_every=10, progress=True):
-    """Draws and compares `cases` random cases; returns the Campaign, reproducers written into `folder`."""
+def run_campaign(indices, seed, per_program, folder, debug_every=10, progress=True):
+    """Draws and compares the cases `indices` of `seed`, --per-program at a time; returns the Campaign, with a
+    reproducer in `folder` for each case that differs."""
     from tqdm import tqdm
-    folder = Path(folder)
+    indices, folder = list(indices), Path(folder)
     pipelines = Pipelines(folder)
     result = Campaign()
     debugged = (lambda case: case.index % debug_every == 0) if debug_every else (lambda case: False)
-    with tqdm(total=cases, desc="fuzz-textures", unit="case", disable=not progress) as bar:
-        for start in range(0, cases, per_program):
-            batch = [random_case(seed, index) for index in range(start, min(start + per_program, cases))]
+    with tqdm(total=len(indices), desc="fuzz-textures", unit="case", disable=not progress) as bar:
+        for start in range(0, len(indices), per_program):
+            batch = [random_case(seed, index) for index in indices[start:start + per_program]]
             found, refused = pipelines.check(batch, debugged)
             for slot, case in enumerate(batch):
                 for band in case.bands:
@@ -619,8 +622,7 @@ def run_campaign(cases, seed, per_program, folder, debug_every=10, progress=True
                     count = len(np.unique(_lookup_ids(band)))
                     result.lookups[band] += count
                     result.debugged[band] += count if debugged(case) else 0
-            for difference in found:
-                result.differences.append(difference)
+            result.differences += found
             for slot in sorted({d.slot for d in found}):
                 case = batch[slot]
                 bands = sorted({d.band for d in found if d.slot == slot})
@@ -663,7 +665,7 @@ def configure_parser(p):
 
 def run(args):
     try:
-        result = run_campaign(args.cases, args.seed, args.per_program, args.out, args.debug_every,
+        result = run_campaign(range(args.cases), args.seed, args.per_program, args.out, args.debug_every,
                               not args.no_progress)
     except Exception:
         traceback.print_exc()

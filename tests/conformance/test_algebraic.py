@@ -30,7 +30,7 @@ CASES = [
     ("float", "sqrt(exp2(v_a.x))"), ("vec3", "1.0 / exp2(v_a)"), ("float", "inversesqrt(exp2(v_a.z))"),
     ("float", "exp2(v_a.x) * exp2(v_b)"), ("float", "1.0 / (1.0 / v_a.x)"), ("float", "1.0 / inversesqrt(v_b)"),
     ("float", "v_a.x * v_b + v_a.x * v_a.z"), ("vec3", "v_a * u_v + v_a.zxy * v_a"),
-    ("float", "(v_a.x + 1.0) - 1.0"), ("float", "0.5 * (v_b * 3.0)"), ("float", "2.0 - (v_a.z + 0.5)"),
+    ("float", "(v_a.x + 1.0) - 1.0"), ("float", "(v_a.x + 1.5) - 0.25"), ("float", "0.5 * (v_b * 3.0)"), ("float", "2.0 - (v_a.z + 0.5)"),
     ("vec3", "(v_a - 0.75) + 0.25"), ("float", "(v_a.y - 0.125) - 3.0"), ("float", "0.75 + (v_b + 0.1)"),
     ("vec3", "0.3 * (v_a * u_v)"),
     ("float", "(v_a.x * v_b + v_a.y * u_s) + 0.7"), ("float", "v_a.x * v_b + v_a.y * u_s + v_a.z"),
@@ -56,6 +56,12 @@ CASES = [
     ("vec3", "mix(v_a, u_v, v_b) + mix(v_a, v_a.zxy, v_b)"), ("float", "mix(v_a.y, 0.0, v_b)"),
     ("float", "mix(0.0, v_a.y, v_b)"), ("float", "mix(v_a.x, v_a.x, v_b)"), ("vec3", "mix(v_a, u_v, vec3(0.7))"),
     ("vec3", "mix(vec3(1.0), v_a, v_b)"), ("float", "float(int(v_a.x * 3.0))"),
+    # exp and log written out as glsl_to_nir writes them, then the rules: constants gathered, negation moved out
+    ("float", "exp(v_a.x * 3.0)"), ("float", "exp(-(v_b * 0.75))"), ("float", "2.0 * log(v_a.x * 7.0)"),
+    ("float", "exp(v_b) * exp(u_s)"), ("vec3", "-v_a * u_v"),
+    # the hyperbolic functions as Mesa's GLSL compiler writes them
+    ("float", "sinh(v_a.x * 3.0)"), ("float", "cosh(v_b - 0.5)"), ("vec3", "tanh(v_a * 4.0 - 2.0)"),
+    ("float", "asinh(v_b * 12.0 - 6.0)"), ("float", "acosh(v_a.y * 5.0 + 1.0)"), ("float", "atanh(v_a.z * 1.9 - 0.95)"),
     # written order kept: no rule moves a constant into a sum or product of two values here
     ("float", "(v_b * v_a.x) * 0.3"), ("float", "(v_a.y + v_b) + 0.25"), ("float", "(v_a.x * v_b + v_a.y) + 0.7"),
 ]
