@@ -9,7 +9,8 @@ in which llvmpipe runs the shader:
 
   - straight-line code computes every lane (helper pixels included, whose inputs are extrapolated);
   - `if`: both branches are computed for all lanes (a branch no lane takes is skipped: nothing of it can be
-    seen), and each variable assigned in them is merged per lane by the condition (NIR's phi, a select);
+    seen), and each variable assigned in them is merged per lane afterwards, as llvmpipe's masked stores merge
+    NIR's phis: the branch's value in the lanes that took it, the value from before in the others;
   - loops run while a lane of the enclosing mask still runs them; at the end of an iteration the variables
     they carry keep their values in the lanes that have left (break, or earlier iterations), as llvmpipe's
     masked stores do; `continue` takes a lane's values at that point;
@@ -21,8 +22,10 @@ in which llvmpipe runs the shader:
 dFdx(e) is e[1] - e[0] in lanes 0 and 1 and e[3] - e[2] in lanes 2 and 3; dFdy(e) is e[2] - e[0] in lanes 0 and
 2 and e[3] - e[1] in lanes 1 and 3; fwidth(e) = abs(dFdx(e)) + abs(dFdy(e)) (lp_bld_quad.c, NIR's lowering).
 
-The function it makes takes the four lanes' inputs (lane 0's, then lane 1's, ...) then the uniforms, and
-returns (colour, alive) of each lane, one after another."""
+texture() and textureProj take their quad's rho from lanes 0, 1 and 2 (lp_build_rho) and look up in each lane.
+A helper that makes such calls (itself or through its helpers) is rewritten too, and called with the lanes'
+mask. The function made of a fragment shader takes the four lanes' inputs (lane 0's, then lane 1's, ...) then
+the uniforms, and returns (colour, alive) of each lane, one after another."""
 import ast
 from copy import deepcopy
 
@@ -112,9 +115,6 @@ class QuadShader:
         if key not in self.lane_names:
             self.lane_names[key] = self.names.fresh(f"{identifier}_lane{k}")
         return self.lane_names[key]
-
-    def lanes(self, identifier):
-        return [self.lane(identifier, k) for k in range(LANES)]
 
     def in_lane(self, expression, k):
         """The expression as lane k computes it: every per-lane name replaced by lane k's."""
