@@ -4,9 +4,10 @@ that unit if there is one (it overrides the texture's own, GL 3.3 section 3.8.2)
 changes nothing packs nothing.
 
 An incomplete texture (GL 3.3 section 3.8.14), or a unit with none, is read as Mesa reads it: through a 1x1
-RGBA8 texture holding (0, 0, 0, 255) and the unit's sampler state (main/texobj.c, _mesa_get_fallback_texture),
-so lookups give (0, 0, 0, 1), texelFetch outside its one texel zeros, textureSize (1, 1); an integer sampler
-gets that texel as float bits, (0, 0, 0, 0x3F800000) (measured, notes/llvmpipe-sampling-soa.md)."""
+RGBA8 texture holding (0, 0, 0, 255) (main/texobj.c, _mesa_get_fallback_texture), with that texture's own state
+(NEAREST, REPEAT) or the sampler object's if one is bound (measured), so lookups give (0, 0, 0, 1),
+texelFetch outside its one texel zeros, textureSize (1, 1); an integer sampler gets that texel as float bits,
+(0, 0, 0, 0x3F800000) (measured, notes/llvmpipe-sampling-soa.md)."""
 import numpy as np
 
 from ..api import constants
@@ -22,8 +23,9 @@ _IMAGE_FILTER = {constants.NEAREST: ts.NEAREST, constants.LINEAR: ts.LINEAR,
 _MIP_FILTER = {constants.NEAREST_MIPMAP_NEAREST: ts.MIP_NEAREST, constants.LINEAR_MIPMAP_NEAREST: ts.MIP_NEAREST,
                constants.NEAREST_MIPMAP_LINEAR: ts.MIP_LINEAR, constants.LINEAR_MIPMAP_LINEAR: ts.MIP_LINEAR}
 _SWIZZLE_SOURCE = {"R": 0, "G": 1, "B": 2, "A": 3, "0": ts.ZERO, "1": ts.ONE}
-# GL's default texture object, what a unit without a texture has
-_DEFAULT_FILTER = (constants.NEAREST_MIPMAP_LINEAR, constants.LINEAR)
+# the state of Mesa's fallback texture, with which an incomplete texture is read when no sampler object is
+# bound (measured: NEAREST, REPEAT)
+_FALLBACK_FILTER = (constants.NEAREST, constants.NEAREST)
 
 
 def texel_dtype(sampler_type):
@@ -34,9 +36,9 @@ def texel_dtype(sampler_type):
 class SamplerState:
     """The sampling state in effect on a unit: the sampler's there, else the texture's."""
 
-    def __init__(self, texture, sampler):
+    def __init__(self, texture, sampler, filter_=None):
         source = sampler if sampler is not None else texture
-        self.filter = source.filter if source is not None else _DEFAULT_FILTER
+        self.filter = filter_ or source.filter
         if sampler is not None:
             wraps = sampler._wraps()
         else:
@@ -90,8 +92,9 @@ def _border(texel_format, border):
     lp_setup.c): (floats, int bits)."""
     floats = np.array(border, np.float32)
     bits = np.zeros(4, np.int32)
-    if texel_format.kind == texel_formats.UNORM8:
-        floats = np.where(floats > 0, np.where(floats < 1, floats, np.float32(1)), np.float32(0))  # NaN -> 0
+    if texel_format.kind == texel_formats.UNORM8:              # max(b, 0) then min(b, 1) under DAZ: a NaN or a
+        normal = np.abs(floats) >= np.finfo(np.float32).tiny     # denormal gives 0
+        floats = np.where(normal & (floats > 0), np.where(floats < 1, floats, np.float32(1)), np.float32(0))
     elif texel_format.kind in (texel_formats.INT, texel_formats.UINT):
         words = floats.view(np.int32).astype(np.int64)
         width = np.dtype(texel_format.storage).itemsize * 8
@@ -110,7 +113,7 @@ def _pack(texture, state, fallback):
     ints[ts.FORMAT] = texture._format.kind
     ints[ts.LEVELS] = levels
     ints[ts.BASE_LEVEL] = texture._base_level
-    ints[ts.LAST_LEVEL] = min(levels - 1, texture._gl_max_level) if state.mipmapped else texture._base_level
+    ints[ts.LAST_LEVEL] = min(levels - 1, texture._gl_max_level)   # the view's: texelFetch reads every level
     ints[ts.WRAP_S], ints[ts.WRAP_T] = state.wrap
     filters = (constants.NEAREST, constants.NEAREST) if fallback and texture._format.kind != texel_formats.UNORM8 \
         else state.filter
@@ -164,16 +167,21 @@ class UnitBindings:
         if texture is not None and texture._format.sampler != sampler_type:
             raise Error(f"uniform {uniform_name!r} is a {sampler_type}, but the texture on unit {unit} is "
                         f"{texture.dtype!r}, which a {texture._format.sampler} reads")
-        state = SamplerState(texture, sampler)
-        complete = texture is not None and _complete(texture, state)
-        # the fallback's one constant texel: every filter and level of detail gives it (but a border may not)
-        state.constant = not complete and ts.CLAMP_TO_BORDER not in state.wrap
+        complete = texture is not None and _complete(texture, SamplerState(texture, sampler))
+        # an incomplete texture without a sampler object: the fallback texture object's own state
+        state = SamplerState(texture, sampler) if complete or sampler is not None else \
+            SamplerState(None, None, _FALLBACK_FILTER)
+        # the fallback with its own state: every lookup gives its one texel
+        state.constant = not complete and sampler is None
         key = (texture, texture.version if texture is not None else None, complete, sampler_type, state.key)
         found = self._cache.get(unit)
         if found is None or found[0] != key:          # the key holds the texture itself: its id could be reused
             source = texture if complete else _Fallback(sampler_type)
-            if not complete and sampler_type != "sampler2D" and ts.CLAMP_TO_BORDER in state.wrap:
-                raise Error(f"uniform {uniform_name!r}: an incomplete integer texture sampled with a border colour "
-                            "(Mesa samples its fallback texture through the float path) is not emulated")
+            if not complete and sampler_type != "sampler2D" and (ts.CLAMP_TO_BORDER in state.wrap or
+                                                                 state.filter != _FALLBACK_FILTER):
+                raise Error(f"uniform {uniform_name!r}: the texture on unit {unit} is incomplete (GL 3.3 section "
+                            f"3.8.14) and the sampler there filters with {state.filter}: Mesa then samples its "
+                            "fallback texture through the float path, which the emulator does not do for an "
+                            "integer sampler")
             found = self._cache[unit] = (key, _pack(source, state, not complete), state)
         return found[1], found[2]
