@@ -40,6 +40,8 @@ CASE_SIZE = 32                        # pixels per side of a case
 BAND_ROWS = 8                         # rows per band of lookups
 BANDS = ("perspective", "coordinates", "lod", "fetch")
 LOOKUPS_PER_ROW = CASE_SIZE // 4      # a coordinate-driven lookup takes 4 pixels, one per channel
+# lookups per band: the perspective band's pixels are a lookup each (showing channel x % 4)
+LOOKUPS_PER_BAND = (CASE_SIZE * BAND_ROWS,) + (LOOKUPS_PER_ROW * BAND_ROWS,) * 3
 NEAREST, LINEAR = 0x2600, 0x2601
 NEAREST_MIPMAP_NEAREST, LINEAR_MIPMAP_NEAREST, NEAREST_MIPMAP_LINEAR, LINEAR_MIPMAP_LINEAR = range(0x2700, 0x2704)
 FILTER_NAMES = {NEAREST: "NEAREST", LINEAR: "LINEAR", NEAREST_MIPMAP_NEAREST: "NEAREST_MIPMAP_NEAREST",
@@ -494,8 +496,8 @@ def _lookup_ids(band):
     return rows * CASE_SIZE + columns if band == 0 else rows * LOOKUPS_PER_ROW + columns // 4
 
 
-def _value(bits, case, band, channel_is_size):
-    if channel_is_size or case.sampler_kind == 1:
+def _value(bits, case, is_size):
+    if is_size or case.sampler_kind == 1:
         return str(int(np.uint32(bits).view(np.int32)))
     if case.sampler_kind == 2:
         return str(int(bits))
@@ -519,8 +521,8 @@ def _example(case, band, row, column, expected, actual):
         else:
             what = f"texelFetch(({int(s)}, {int(t)}), lod={int(z)})"
     is_size = band == 3 and case.coordinates[band * BAND_ROWS + row, column // 4, 3] > 0
-    return (f"{what} channel {channel}: expected {expected:#010x} ({_value(expected, case, band, is_size)}), "
-            f"got {actual:#010x} ({_value(actual, case, band, is_size)})")
+    return (f"{what} channel {channel}: expected {expected:#010x} ({_value(expected, case, is_size)}), "
+            f"got {actual:#010x} ({_value(actual, case, is_size)})")
 
 
 def band_differences(case, slot, band, actual, expected, against):
@@ -528,9 +530,8 @@ def band_differences(case, slot, band, actual, expected, against):
     differs = actual != expected
     if not differs.any():
         return None
-    ids = _lookup_ids(band)
     row, column = (int(v) for v in np.argwhere(differs)[0])
-    return Difference(case, slot, band, against, len(np.unique(ids[differs])), len(np.unique(ids)),
+    return Difference(case, slot, band, against, len(np.unique(_lookup_ids(band)[differs])), LOOKUPS_PER_BAND[band],
                       _example(case, band, row, column, int(expected[row, column]), int(actual[row, column])))
 
 
@@ -580,10 +581,20 @@ def reproducer_source(case, slot, bands):
     header = (f'"""Texture fuzzer case {case.index} of seed {case.seed} (python -m pipeline fuzz-textures), the '
               f'bands {names}: {case.describe()}. `python -m pipeline compare THIS_FILE` draws it on both."""\n')
     body = SHADERS.split('"""', 2)[2]
-    return (header + "import sys\n\nfrom pipeline.tools.texture_fuzz import Case, Programs, draw_batch\n" + body +
+    return (header + "import sys\n\nfrom pipeline.tools.texture_fuzz import Case, render_reproducer\n" + body +
             f"\n\nCASE = Case.from_json({kept.to_json()!r})\nSLOT = {slot}\n\n\n"
             "def render(ctx):\n"
-            "    return draw_batch(ctx, Programs(ctx, sys.modules[__name__]), [None] * SLOT + [CASE])[0]\n")
+            "    return render_reproducer(ctx, sys.modules[__name__], CASE, SLOT)\n")
+
+
+def render_reproducer(ctx, shaders, case, slot):
+    """A reproducer scene's pixels: the case alone, in its slot. A band the emulator refuses raises its
+    pipeline.Error (drawn on llvmpipe only, it would show as a difference)."""
+    import pipeline
+    pixels, refused = draw_batch(ctx, Programs(ctx, shaders), [None] * slot + [case])
+    if refused:
+        raise pipeline.Error("; ".join(refused.values()))
+    return pixels
 
 
 def _per_band():
@@ -619,9 +630,8 @@ def run_campaign(indices, seed, per_program, folder, debug_every=10, progress=Tr
                         message = refused[slot, band]
                         result.refusals[message] = result.refusals.get(message, 0) + 1
                         continue
-                    count = len(np.unique(_lookup_ids(band)))
-                    result.lookups[band] += count
-                    result.debugged[band] += count if debugged(case) else 0
+                    result.lookups[band] += LOOKUPS_PER_BAND[band]
+                    result.debugged[band] += LOOKUPS_PER_BAND[band] if debugged(case) else 0
             result.differences += found
             for slot in sorted({d.slot for d in found}):
                 case = batch[slot]
@@ -634,22 +644,23 @@ def run_campaign(indices, seed, per_program, folder, debug_every=10, progress=Tr
 
 
 def report(result, seed, folder):
-    """The campaign's summary table and each differing case."""
-    lines = [f"{result.cases} cases (seed {seed}): {len({d.case.index for d in result.differences})} differ",
-             f"{'band':12} {'lookups':>8} {'debugged':>8} {'refused':>8} {'differ':>7} {'vs debug':>8}"]
+    """Each differing case, then the campaign's table."""
+    lines = []
+    for index in sorted({d.case.index for d in result.differences}):
+        differences = [d for d in result.differences if d.case.index == index]
+        lines.append(f"case {index} (seed {seed}, slot {differences[0].slot}): {differences[0].case.describe()}")
+        for d in differences:
+            lines.append(f"  {BANDS[d.band]}: {d.lookups} of {d.of} lookups differ from {d.against}; {d.example}")
+        lines.append(f"  reproducer: {Path(folder) / f'texture_case_{seed}_{index}.py'}\n")
+    for message, count in sorted(result.refusals.items(), key=lambda item: -item[1]):
+        lines.append(f"refused {count} band(s): {message}")
+    lines.append(f"{'band':12} {'lookups':>8} {'debugged':>8} {'refused':>8} {'differ':>7} {'vs debug':>8}")
     for band, name in enumerate(BANDS):
         differ = sum(d.lookups for d in result.differences if d.band == band and d.against == "llvmpipe")
         debug = sum(d.lookups for d in result.differences if d.band == band and d.against == "debug mode")
         lines.append(f"{name:12} {result.lookups[band]:8} {result.debugged[band]:8} {result.refused[band]:8} "
                      f"{differ:7} {debug:8}")
-    for message, count in sorted(result.refusals.items(), key=lambda item: -item[1]):
-        lines.append(f"refused {count} band(s): {message}")
-    for index in sorted({d.case.index for d in result.differences}):
-        differences = [d for d in result.differences if d.case.index == index]
-        lines.append(f"\ncase {index} (seed {seed}, slot {differences[0].slot}): {differences[0].case.describe()}")
-        for d in differences:
-            lines.append(f"  {BANDS[d.band]}: {d.lookups} of {d.of} lookups differ from {d.against}; {d.example}")
-        lines.append(f"  reproducer: {Path(folder) / f'texture_case_{seed}_{index}.py'}")
+    lines.append(f"{result.cases} cases (seed {seed}): {len({d.case.index for d in result.differences})} differ")
     return "\n".join(lines)
 
 
