@@ -2,7 +2,8 @@
 llvmpipe. `pipeline.create_context()` returns a context whose API mirrors moderngl's.
 
 The package, by concern: api/ (the moderngl surface), geometry/, raster/, fragment/ (the stages),
-shading/ and glsl (the shader dialect), compiler/ and kernels/ (Python shaders to compiled stage loops),
+sampling/ (texture lookups), shading/ and glsl (the shader dialect), compiler/ and kernels/ (Python shaders to
+compiled stage loops),
 draw (one draw through the stages), state (the fixed-function state), tools/ (reference OpenGL, scenes,
 compare, fuzz)."""
 # the context and its errors

@@ -14,5 +14,7 @@ scalar         the scalar built-ins (radians ... smoothstep, sqrt, the transcend
 geometric      dot, length, distance, normalize, cross, faceforward, reflect, refract
 matrices       transpose, determinant, inverse, matrixCompMult
 qualifiers     flat / smooth / noperspective and discard
+textures       texture, textureProj, textureLod, textureGrad, texelFetch, textureSize (pipeline.sampling's)
+derivatives    dFdx, dFdy, fwidth (computed over quads by compiler/quads.py)
 storage        kernel plumbing, not dialect: load_* / store_* of values in flat arrays
 """

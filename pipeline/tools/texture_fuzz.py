@@ -220,7 +220,8 @@ def _float_texels(rng, count, dtype):
     bits, mantissa_bits, unsigned = (16, 10, np.uint16) if dtype == "f2" else (32, 23, np.uint32)
     sign = rng.integers(0, 2, count, dtype=np.uint64) << np.uint64(bits - 1)
     mantissa = rng.integers(0, 1 << mantissa_bits, count, dtype=np.uint64)
-    exponent = rng.integers(0, (1 << (bits - 1 - mantissa_bits)) - 1, count, dtype=np.uint64) << np.uint64(mantissa_bits)
+    largest_finite_exponent = (1 << (bits - 1 - mantissa_bits)) - 2
+    exponent = rng.integers(0, largest_finite_exponent + 1, count, dtype=np.uint64) << np.uint64(mantissa_bits)
     float_type = np.float16 if dtype == "f2" else np.float32
     choices = [rng.uniform(-4, 4, count).astype(float_type),
                (sign | exponent | mantissa).astype(unsigned).view(float_type),
@@ -283,8 +284,8 @@ def _perspective_corners(rng):
     derivatives vary) with random coordinates spanning 1/32 to 16 units."""
     w = 2.0 ** rng.uniform(-2, 2, 4)
     uv = rng.uniform(-2, 2, 2) + 2.0 ** rng.uniform(-5, 4) * rng.normal(size=(4, 2))
-    corners = [(x * wk, y * wk, 0.0, wk, u, v) for (x, y), wk, (u, v) in zip(((-1, -1), (1, -1), (1, 1), (-1, 1)), w, uv)]
-    return np.array(corners, np.float32)
+    corners = ((-1, -1), (1, -1), (1, 1), (-1, 1))
+    return np.array([(x * wk, y * wk, 0.0, wk, u, v) for (x, y), wk, (u, v) in zip(corners, w, uv)], np.float32)
 
 
 def _coordinates(rng, size, levels):
@@ -337,9 +338,8 @@ def random_case(seed, index):
         sampler = {"filter": sampler_filter, "repeat": (bool(rng.random() < 0.5), bool(rng.random() < 0.5)),
                    "border": border, "lods": lods}
     repeat = (bool(rng.random() < 0.5), bool(rng.random() < 0.5))
-    level_span = level_count(size)
     return Case(seed, index, dtype, components, size, levels, mipmaps, filter_, repeat, swizzle, sampler,
-                no_texture, _perspective_corners(rng), _coordinates(rng, size, level_span))
+                no_texture, _perspective_corners(rng), _coordinates(rng, size, level_count(size)))
 
 
 # --- drawing ---
@@ -531,7 +531,8 @@ def band_differences(case, slot, band, actual, expected, against):
     if not differs.any():
         return None
     row, column = (int(v) for v in np.argwhere(differs)[0])
-    return Difference(case, slot, band, against, len(np.unique(_lookup_ids(band)[differs])), LOOKUPS_PER_BAND[band],
+    differing_lookups = len(np.unique(_lookup_ids(band)[differs]))
+    return Difference(case, slot, band, against, differing_lookups, LOOKUPS_PER_BAND[band],
                       _example(case, band, row, column, int(expected[row, column]), int(actual[row, column])))
 
 

@@ -9,13 +9,10 @@ from pipeline.tools.texture_fuzz import (DTYPES, FILTER_NAMES, IMAGE_FILTERS, Ca
                                          run_campaign)
 
 FILTER_PAIRS = {(minify, magnify) for minify in FILTER_NAMES for magnify in IMAGE_FILTERS}
-# Seed 1's cases 0-47, and six more that complete the filter pairs. Its campaign of 1,000 cases differs in
-# 30, from four causes reported to the sampling's owners: texelFetch and textureSize read only the base level
-# when the min filter has no mipmaps (llvmpipe reads every level); the fallback of an incomplete texture
-# sampled with the texture's own filters (Mesa's has NEAREST ones) or, on an integer sampler, without the
-# sampler object's LINEAR; textureLod's mip lerp skipped where the lod has no fraction (llvmpipe lerps all
-# 8 pixels of a 4x2 group if one needs it, which turns -0.0 and denormal texels into +0.0); a denormal in an
-# 8-bit texture's border colour (llvmpipe flushes it to 0).
+# Seed 1's cases 0-47, and six more that complete the filter pairs. Its campaign of 5,000 cases still differs
+# in 37, from one cause: a mip-LINEAR lookup whose lod has no fraction (clamped below 0 or past the last level)
+# is not lerped by the emulator, while llvmpipe lerps all 8 pixels of a 4x2 group when one of them needs it,
+# which turns a -0.0 or denormal texel into +0.0 (reported to the sampling's owners).
 SEEDED_CASES = list(range(48)) + [62, 78, 89, 105, 140, 201]
 
 
