@@ -141,7 +141,7 @@ def _floor(ctx, size, shader, texture_size=256):
     def frame():
         fbo.use()
         texture.use(0)
-        ctx.enable(DEPTH_TEST)
+        ctx.enable_only(DEPTH_TEST)          # no culling: the ceiling's triangles face away
         fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
         vao.render()
         return fbo.read(components=4)
