@@ -9,9 +9,9 @@ from numba.extending import register_jitable
 from ..shading.integer import int_of_float, int_wrap
 from ..shading.llvmpipe_math import _floor, _rint
 from . import texture_state as ts
+from .float_path import _BELOW_ONE
 from .texel_fetch import level_fields
 
-_BELOW_ONE = np.float32(0.99999994)    # 0x3F7FFFFF: lp_build_fract_safe's clamp
 _256 = np.float32(256.0)
 
 

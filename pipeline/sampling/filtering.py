@@ -9,8 +9,8 @@ from ..shading.integer import int_of_float
 from . import eight_bit, float_path
 from . import texture_state as ts
 from .lod import biased_levels, explicit_levels, gradient_rho2, implicit_levels
+from .texel_formats import UNORM8_SCALE
 
-_INV_255 = np.float32(1.0 / 255.0)     # lp_build_unsigned_norm_to_float: float(x) * (float)(1.0 / 255)
 _ZERO = np.float32(0.0)
 _256 = np.float32(256.0)
 
@@ -30,7 +30,7 @@ def integer_lookup(view, s, t):
 @register_jitable
 def unorm8(byte):
     """An 8-bit value as the shader reads it."""
-    return np.float32(byte) * _INV_255
+    return np.float32(byte) * UNORM8_SCALE
 
 
 @register_jitable

@@ -15,12 +15,11 @@ from ..shading.integer import int_of_float, int_wrap
 from ..shading.llvmpipe_math import _floor, fused_multiply_add
 from . import texture_state as ts
 from .texel_fetch import level_fields
-from .texel_formats import UNORM8
+from .texel_formats import UNORM8, UNORM8_SCALE
 
 _BELOW_ONE = np.float32(0.99999994)    # 0x3F7FFFFF: lp_build_fract_safe's clamp
 _HALF = np.float32(0.5)
 _ZERO = np.float32(0.0)
-_INV_255 = np.float32(1.0 / 255.0)
 
 
 @register_jitable
@@ -74,7 +73,7 @@ def linear_indices(u, size, wrap, power_of_two):
 @register_jitable
 def decode(ints, value):
     """A float texture's stored value as the shader reads it: an 'f1' byte times 1/255 (lp_bld_conv.c)."""
-    return np.float32(value) * _INV_255 if ints[ts.FORMAT] == UNORM8 else np.float32(value)
+    return np.float32(value) * UNORM8_SCALE if ints[ts.FORMAT] == UNORM8 else np.float32(value)
 
 
 @register_jitable

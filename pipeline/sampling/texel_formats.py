@@ -10,6 +10,9 @@ from dataclasses import dataclass
 import numpy as np
 
 UNORM8, FLOAT, INT, UINT = range(4)           # how a format's values reach a shader (texture state FORMAT)
+# an 8-bit value as a shader reads it: float(x) * (float)(1.0 / 255), one rounding (lp_bld_conv.c,
+# lp_build_unsigned_norm_to_float; 126 of the 256 values differ from a correctly rounded x / 255)
+UNORM8_SCALE = np.float32(1.0 / 255.0)
 
 
 @dataclass(frozen=True)
