@@ -6,11 +6,15 @@ pipe->blit from the level d - 1 just made, the whole of it onto the whole of lev
 (drivers/llvmpipe/lp_surface.c) hands that to util_blitter_blit (util/u_blitter.c), which draws a textured
 rectangle through the ordinary rasteriser and fragment JIT: texcoords from the plane equations of its two
 triangles, one bilinear CLAMP_TO_EDGE lookup per pixel on the 8-bit path for 'f1' and the float path for
-'f2' and 'f4', stored as the render target's format. It is not a box filter.
+'f2' and 'f4', stored as the render target's format. It is not a box filter. A cube's faces and an array's
+layers are blitted one by one with the 2D rule; a 3D level is one trilinear blit per destination slice
+(notes/llvmpipe-sampling-cube-array-3d-shadow.md sections 1.7, 3, 4).
 """
 import numpy as np
+from numba.extending import register_jitable
 
 from ..kernels.denormals import flush_denormals, restore_fp_state
+
 from ..kernels.jit import kernel
 from ..raster.interpolation import evaluate, plane, setup_deltas
 from ..raster.rasterizer import covered_span, edge_setup, pixel_bounds, signed_area, snap
@@ -25,9 +29,11 @@ _CORNERS = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float32)
 _TRIANGLES = np.array([[0, 1, 2], [0, 2, 3]], np.int64)
 
 
-def last_level(width, height, max_level):
-    """st_gen_mipmap.c compute_num_levels: the last level is floor(log2(largest side)), or MAX_LEVEL if lower."""
-    return min(max_level, max(width, height).bit_length() - 1)
+def last_level(width, height, max_level, depth=1):
+    """st_gen_mipmap.c compute_num_levels: the last level is floor(log2(largest side)), or MAX_LEVEL if lower;
+    a 3D texture's depth is a side (main/teximage.c _mesa_get_tex_max_num_levels), a cube's faces and an
+    array's layers are not."""
+    return min(max_level, max(width, height, depth).bit_length() - 1)
 
 
 def level_size(width, height, level):
@@ -86,37 +92,63 @@ def blit_texcoords(width, height):
     return s, t
 
 
+@register_jitable
+def _bilinear_unorm8(source, z, x0, x1, ws, y0, y1, wt, c):
+    """lp_bld_sample_aos.c on slice z: a rounding byte lerp along s on both rows, then along t."""
+    lower = eight_bit.lerp(ws, np.int64(source[z, y0, x0, c]), np.int64(source[z, y0, x1, c]))
+    upper = eight_bit.lerp(ws, np.int64(source[z, y1, x0, c]), np.int64(source[z, y1, x1, c]))
+    return eight_bit.lerp(wt, lower, upper)
+
+
+@register_jitable
+def _bilinear_float(source, z, x0, x1, ws, y0, y1, wt, c):
+    """lp_bld_sample_soa.c on slice z: fused lerps fma(w, b - a, a) along s on both rows, then along t."""
+    lower = float_path.lerp(ws, source[z, y0, x0, c], source[z, y0, x1, c])
+    upper = float_path.lerp(ws, source[z, y1, x0, c], source[z, y1, x1, c])
+    return float_path.lerp(wt, lower, upper)
+
+
 @kernel
-def _filter_unorm8(source, s, t, out):
-    """lp_bld_sample_aos.c: bilinear CLAMP_TO_EDGE on bytes, 8-bit weights, a rounding lerp along s on both
-    rows, then along t. The byte goes out as it came (u8 / 255 -> unorm8 round-trips)."""
+def _filter_unorm8(source, s, t, r, trilinear, out):
+    """lp_bld_sample_aos.c: CLAMP_TO_EDGE on bytes, 8-bit weights. source is (depth, height, width, components):
+    a 2D level (trilinear False) is slice 0, filtered bilinearly; a 3D one is filtered on the two slices of r
+    (weight from rne(r * depth * 256) - 128 like s and t), then lerped along r (lp_build_reduce_filter_3d).
+    The byte goes out as it came (u8 / 255 -> unorm8 round-trips)."""
     fp_state = flush_denormals()
-    source_height, source_width, components = source.shape
+    depth, source_height, source_width, components = source.shape
+    z0, z1, wr = eight_bit.linear_indices(r, depth, ts.CLAMP_TO_EDGE, False)
     for y in range(out.shape[0]):
         for x in range(out.shape[1]):
             x0, x1, ws = eight_bit.linear_indices(s[y, x], source_width, ts.CLAMP_TO_EDGE, False)
             y0, y1, wt = eight_bit.linear_indices(t[y, x], source_height, ts.CLAMP_TO_EDGE, False)
             for c in range(components):
-                lower = eight_bit.lerp(ws, np.int64(source[y0, x0, c]), np.int64(source[y0, x1, c]))
-                upper = eight_bit.lerp(ws, np.int64(source[y1, x0, c]), np.int64(source[y1, x1, c]))
-                out[y, x, c] = eight_bit.lerp(wt, lower, upper)
+                if trilinear:
+                    near = _bilinear_unorm8(source, z0, x0, x1, ws, y0, y1, wt, c)
+                    far = _bilinear_unorm8(source, z1, x0, x1, ws, y0, y1, wt, c)
+                    out[y, x, c] = eight_bit.lerp(wr, near, far)
+                else:
+                    out[y, x, c] = _bilinear_unorm8(source, 0, x0, x1, ws, y0, y1, wt, c)
     restore_fp_state(fp_state)
 
 
 @kernel
-def _filter_float(source, s, t, out):
-    """lp_bld_sample_soa.c: bilinear CLAMP_TO_EDGE in float32, fused lerps fma(w, b - a, a) along s on both
-    rows, then along t; denormal texels read as zero (DAZ)."""
+def _filter_float(source, s, t, r, trilinear, out):
+    """lp_bld_sample_soa.c: CLAMP_TO_EDGE in float32, x then y (then z: fma(fr, c1 - c0, c0), soa.c
+    l.1678-1745, for a 3D level); denormal texels read as zero (DAZ). source as for _filter_unorm8."""
     fp_state = flush_denormals()
-    source_height, source_width, components = source.shape
+    depth, source_height, source_width, components = source.shape
+    z0, z1, wr = float_path.linear_indices(r, depth, ts.CLAMP_TO_EDGE, False)
     for y in range(out.shape[0]):
         for x in range(out.shape[1]):
             x0, x1, ws = float_path.linear_indices(s[y, x], source_width, ts.CLAMP_TO_EDGE, False)
             y0, y1, wt = float_path.linear_indices(t[y, x], source_height, ts.CLAMP_TO_EDGE, False)
             for c in range(components):
-                lower = float_path.lerp(ws, source[y0, x0, c], source[y0, x1, c])
-                upper = float_path.lerp(ws, source[y1, x0, c], source[y1, x1, c])
-                out[y, x, c] = float_path.lerp(wt, lower, upper)
+                if trilinear:
+                    near = _bilinear_float(source, z0, x0, x1, ws, y0, y1, wt, c)
+                    far = _bilinear_float(source, z1, x0, x1, ws, y0, y1, wt, c)
+                    out[y, x, c] = float_path.lerp(wr, near, far)
+                else:
+                    out[y, x, c] = _bilinear_float(source, 0, x0, x1, ws, y0, y1, wt, c)
     restore_fp_state(fp_state)
 
 
@@ -130,16 +162,55 @@ def half_toward_zero(values):
     return (nearest.view(np.uint16) - away.astype(np.uint16)).view(np.float16)
 
 
+def _blit(source, s, t, r, trilinear, storage):
+    """One slice of a blit: the level at texcoords (s, t) (and r) filtered from `source` (depth, height, width,
+    components), stored as the texture's format."""
+    height, width = s.shape
+    if storage == np.uint8:
+        out = np.empty((height, width, source.shape[3]), np.uint8)
+        _filter_unorm8(source, s, t, r, trilinear, out)
+        return out
+    out = np.empty((height, width, source.shape[3]), np.float32)
+    _filter_float(source, s, t, r, trilinear, out)
+    return half_toward_zero(out) if storage == np.float16 else out
+
+
+def _as_filtered(source, storage):
+    return source if storage == np.uint8 else source.astype(np.float32)     # a half to float32 is exact
+
+
 def blit_level(source, width, height, storage):
     """One u_gen_mipmap.c blit: the width x height level filtered from `source` (height, width, components)."""
     s, t = blit_texcoords(width, height)
-    if storage == np.uint8:
-        out = np.empty((height, width, source.shape[2]), np.uint8)
-        _filter_unorm8(source, s, t, out)
-        return out
-    out = np.empty((height, width, source.shape[2]), np.float32)
-    _filter_float(source.astype(np.float32), s, t, out)    # a half to float32 is exact
-    return half_toward_zero(out) if storage == np.float16 else out
+    return _blit(_as_filtered(source, storage)[None], s, t, np.float32(0.0), False, storage)
+
+
+def slice_coordinates(source_depth, depth):
+    """r of each destination slice of a 3D blit, in C float as util/u_blitter.c computes it (l.1900-1935,
+    915-923): step = src depth / dst depth, off = (float)(0.5 / dst depth * src depth) in double,
+    z = dz * step + off, r = z / src depth. 2:1 blends slice pairs half and half; 5 -> 2 reads slices 0, 1 at
+    0.75 and 3, 4 at 0.25."""
+    step = np.float32(source_depth) / np.float32(depth)
+    off = np.float32(0.5 / depth * source_depth)
+    return [(np.float32(np.float32(dz) * step) + off) / np.float32(source_depth) for dz in range(depth)]
+
+
+def blit_level_3d(source, width, height, depth, storage):
+    """u_gen_mipmap.c on a 3D texture: one trilinear CLAMP_TO_EDGE blit per destination slice, from `source`
+    (depth, height, width, components); s and t from the 2D rectangle, r constant per slice."""
+    s, t = blit_texcoords(width, height)
+    source = _as_filtered(source, storage)
+    return np.stack([_blit(source, s, t, r, True, storage) for r in slice_coordinates(source.shape[0], depth)])
+
+
+def blit_layers(source, width, height, storage):
+    """A cube's faces or an array's layers (layers, height, width, components), each with the 2D blit: with
+    PIPE_CAP_SAMPLER_VIEW_TARGET the blitter views a cube as a 2D array (u_blitter.c:221, 1670) and draws
+    one rectangle per layer, not seamless."""
+    made = np.empty((source.shape[0], height, width, source.shape[3]), source.dtype)
+    for layer in range(source.shape[0]):
+        made[layer] = blit_level(source[layer], width, height, storage)
+    return made
 
 
 def can_generate(texel_format):
@@ -148,15 +219,24 @@ def can_generate(texel_format):
     return texel_format.kind in (UNORM8, FLOAT)
 
 
-def generate(levels, base, max_level, texel_format):
+def generate(levels, base, max_level, texel_format, target=ts.TEXTURE_2D):
     """The levels after glGenerateMipmap with BASE_LEVEL `base` and MAX_LEVEL `max_level`: base + 1 to the last
     level, each blitted from the one before; the others as they were. Nothing changes when base >= max_level
     (genmipmap.c: nothing to do), when there is no level `base` (GL_INVALID_OPERATION, "zero size base
-    image") or for a format it refuses."""
+    image") or for a format it refuses. A level is (height, width, components) in 2D, (faces or layers,
+    height, width, components) for a cube or an array, (depth, height, width, components) in 3D."""
     if base >= max_level or base >= len(levels) or not can_generate(texel_format):
         return levels
-    height, width = levels[0].shape[:2]
+    storage = texel_format.storage
+    height, width = levels[0].shape[-3:-1]
+    depth = levels[0].shape[0] if target == ts.TEXTURE_3D else 1
     made = list(levels[:base + 1])
-    for level in range(base + 1, last_level(width, height, max_level) + 1):
-        made.append(blit_level(made[-1], *level_size(width, height, level), texel_format.storage))
+    for level in range(base + 1, last_level(width, height, max_level, depth) + 1):
+        size = level_size(width, height, level)
+        if target == ts.TEXTURE_2D:
+            made.append(blit_level(made[-1], *size, storage))
+        elif target == ts.TEXTURE_3D:
+            made.append(blit_level_3d(made[-1], *size, max(depth >> level, 1), storage))
+        else:
+            made.append(blit_layers(made[-1], *size, storage))
     return made + list(levels[len(made):])
