@@ -5,7 +5,7 @@ import numpy as np
 from ..sampling import texture_state as ts
 from . import constants
 from .errors import Error
-from .texture import check_anisotropy, check_filter, check_repeat
+from .texture_base import check_anisotropy, check_filter, check_repeat
 
 
 class Sampler:
