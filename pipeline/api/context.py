@@ -9,12 +9,16 @@ from ..state import PipelineState
 from . import constants
 from .buffer import Buffer
 from .constants import CULL_FACE, DEPTH_TEST, MAX_TEXTURE_UNITS, NOTHING, RASTERIZER_DISCARD
+from .depth_texture import DepthTexture
 from .errors import Error
 from .framebuffer import Framebuffer
 from .program import Program
 from .renderbuffer import Renderbuffer
 from .sampler import Sampler
 from .texture import Texture
+from .texture_3d import Texture3D
+from .texture_array import TextureArray
+from .texture_cube import TextureCube
 from .vertex_array import VertexArray, detect_format
 
 _CULL_FACES = {"back": culling.CULL_BACK, "front": culling.CULL_FRONT,
@@ -115,6 +119,26 @@ class Context:
             raise Error("texture: internal_format and renderbuffer are not supported by the emulator")
         return Texture(self, size, components, data, samples, alignment, dtype)
 
+    def texture_cube(self, size, components, data=None, *, alignment=1, dtype="f1", internal_format=None):
+        if internal_format is not None:
+            raise Error("texture_cube: internal_format is not supported by the emulator")
+        return TextureCube(self, size, components, data, alignment, dtype)
+
+    def texture_array(self, size, components, data=None, *, alignment=1, dtype="f1"):
+        return TextureArray(self, size, components, data, alignment, dtype)
+
+    def texture3d(self, size, components, data=None, *, alignment=1, dtype="f1"):
+        return Texture3D(self, size, components, data, alignment, dtype)
+
+    def depth_texture(self, size, data=None, *, samples=0, alignment=4, renderbuffer=False):
+        if renderbuffer:
+            raise Error("depth_texture: renderbuffer=True is not supported by the emulator (use "
+                        "ctx.depth_renderbuffer)")
+        return DepthTexture(self, size, data, samples, alignment)
+
+    def depth_texture_cube(self, size, data=None, *, alignment=4):
+        raise Error("depth_texture_cube: depth cube maps are not supported by the emulator yet")
+
     def sampler(self, repeat_x=True, repeat_y=True, repeat_z=True, filter=None, anisotropy=1.0, compare_func="?",
                 border_color=None, min_lod=-1000.0, max_lod=1000.0, texture=None):
         return Sampler(self, repeat_x, repeat_y, repeat_z, filter, anisotropy, compare_func, border_color, min_lod,
@@ -158,7 +182,7 @@ class Context:
         fbo = self.fbo
         if fbo is None:
             raise Error("render: no framebuffer is bound (call fbo.use())")
-        if vertices == 0 or instances == 0 or not fbo.color_attachments:
+        if vertices == 0 or instances == 0:
             return
         if self._flags & RASTERIZER_DISCARD:
             return
@@ -174,18 +198,24 @@ class Context:
             depth_test=bool(self._flags & DEPTH_TEST) and has_depth,
             depth_function=depth_test.FUNCTIONS[self._depth_func],
             depth_write=bool(fbo.depth_mask),
-            color_write_mask=output_merge.write_mask(self._active_color_mask))
+            color_write_mask=output_merge.write_mask(self._active_color_mask) if fbo.color_attachments else
+            np.uint32(0))
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
+        # a depth-only framebuffer (a shadow map's): a colour buffer that the zero mask leaves unwritten
+        color = fbo.color_attachments[0].packed if fbo.color_attachments else \
+            np.zeros((fbo.height, fbo.width), np.uint32)
         program = vao.program
         try:
             arguments = (program._kernels, vao._plan(mode, vertices, first, instances), program._draw_uniforms(),
-                         fbo.color_attachments[0].packed, depth, state)
+                         color, depth, state)
             if self.stage_times is None:
                 draw_triangles(*arguments)
             else:
                 draw_triangles_timed(*arguments, self.stage_times)
         except DrawError as error:
             raise Error(f"render: {error}") from None
+        finally:
+            fbo._written()
 
 
 def create_context(debug=False, stage_timing=False):

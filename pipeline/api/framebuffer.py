@@ -2,13 +2,15 @@
 import numpy as np
 
 from ..fragment import output_merge, pixel_formats
+from .depth_texture import DepthTexture
 from .errors import Error
 from .renderbuffer import Renderbuffer
+from .texture import Texture
 
 
 class Framebuffer:
     def __init__(self, ctx, color_attachments=(), depth_attachment=None):
-        if isinstance(color_attachments, Renderbuffer):
+        if isinstance(color_attachments, (Renderbuffer, Texture)):
             color_attachments = (color_attachments,)
         color_attachments = tuple(color_attachments)
         if not color_attachments and depth_attachment is None:
@@ -16,10 +18,13 @@ class Framebuffer:
         if len(color_attachments) > 1:
             raise Error("framebuffer: several colour attachments are not supported yet")
         for attachment in color_attachments:
-            if not isinstance(attachment, Renderbuffer) or attachment.depth:
-                raise Error("framebuffer: colour attachments must be colour renderbuffers")
-        if depth_attachment is not None and not (isinstance(depth_attachment, Renderbuffer) and depth_attachment.depth):
-            raise Error("framebuffer: the depth attachment must be a depth_renderbuffer")
+            if not _colour_attachment(attachment):
+                raise Error("framebuffer: colour attachments must be colour renderbuffers or 4-component 'f1' "
+                            f"textures (RGBA8), not {_described(attachment)}")
+        if depth_attachment is not None and not (isinstance(depth_attachment, (Renderbuffer, DepthTexture))
+                                                 and depth_attachment.depth is True):
+            raise Error("framebuffer: the depth attachment must be a depth_renderbuffer or a depth_texture, not "
+                        f"{_described(depth_attachment)}")
         sizes = {a.size for a in color_attachments + ((depth_attachment,) if depth_attachment else ())}
         if len(sizes) != 1:
             raise Error(f"framebuffer: attachment sizes differ: {sorted(sizes)}")
@@ -60,6 +65,14 @@ class Framebuffer:
                 pixels[...] = (pixels & ~mask) | (packed & mask)
         if self.depth_attachment is not None and self.depth_mask:
             self.depth_attachment.array[rows, cols] = pixel_formats.clear_z24(depth)
+        self._written()
+
+    def _written(self):
+        """After a clear or a draw: the attached textures' texels changed, so their sampling views (cached by
+        version) are stale."""
+        for attachment in self.color_attachments + (self.depth_attachment,):
+            if isinstance(attachment, Texture):
+                attachment.version += 1
 
     def read(self, viewport=None, components=3, *, attachment=0, alignment=1, dtype="f1", clamp=False):
         if viewport is None:
@@ -95,3 +108,17 @@ class Framebuffer:
 
     def release(self):
         pass
+
+
+def _colour_attachment(attachment):
+    """An RGBA8 colour renderbuffer, or an RGBA8 2D texture (its level 0 is drawn into as the renderbuffer's
+    storage is)."""
+    if isinstance(attachment, Renderbuffer):
+        return not attachment.depth
+    return (type(attachment) is Texture and attachment.components == 4 and attachment.dtype == "f1")
+
+
+def _described(attachment):
+    if isinstance(attachment, Texture):
+        return f"a {attachment.components}-component {attachment.dtype!r} {type(attachment).__name__}"
+    return type(attachment).__name__
