@@ -10,6 +10,7 @@ from . import constants
 from .buffer import Buffer
 from .constants import CULL_FACE, DEPTH_TEST, MAX_TEXTURE_UNITS, NOTHING, RASTERIZER_DISCARD
 from .depth_texture import DepthTexture
+from .depth_texture_cube import DepthTextureCube
 from .errors import Error
 from .framebuffer import Framebuffer
 from .program import Program
@@ -137,7 +138,7 @@ class Context:
         return DepthTexture(self, size, data, samples, alignment)
 
     def depth_texture_cube(self, size, data=None, *, alignment=4):
-        raise Error("depth_texture_cube: depth cube maps are not supported by the emulator yet")
+        return DepthTextureCube(self, size, data, alignment)
 
     def sampler(self, repeat_x=True, repeat_y=True, repeat_z=True, filter=None, anisotropy=1.0, compare_func="?",
                 border_color=None, min_lod=-1000.0, max_lod=1000.0, texture=None):

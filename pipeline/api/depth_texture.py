@@ -9,11 +9,9 @@ from ..sampling import texture_state as ts
 from . import constants
 from .errors import Error, as_bytes
 from .texture import Texture
-from .texture_base import check_alignment, check_size, expected_size, pack_rows, unpack_rows
+from .texture_base import (check_alignment, check_size, depth_compare_property, depth_swizzle_property,
+                           expected_size, pack_rows, unpack_rows)
 
-# moderngl's compare_func strings (moderngl.cpp:459-469) and the comparison each sets
-COMPARE_FUNCS = {"<=": ts.LEQUAL, "<": ts.LESS, ">=": ts.GEQUAL, ">": ts.GREATER, "==": ts.EQUAL,
-                 "!=": ts.NOTEQUAL, "0": ts.NEVER, "1": ts.ALWAYS}
 _F32 = texel_formats.FORMATS["f4"]
 _Z24_MAX = np.float32(texel_formats.Z24_MAX)
 
@@ -65,29 +63,8 @@ class DepthTexture(Texture):
     def packed(self):
         raise Error("depth_texture: a depth texture is not a colour attachment")
 
-    @property
-    def compare_func(self):
-        return self._compare_func
-
-    @compare_func.setter
-    def compare_func(self, value):
-        """moderngl.cpp:4608-4643: one of '<=' '<' '>=' '>' '==' '!=' '0' '1' sets GL_COMPARE_REF_TO_TEXTURE
-        with that function; any other string ('' too) turns comparison off (GL_NONE), which moderngl then
-        reports as '?' and the emulator as ''."""
-        if not isinstance(value, str):
-            raise Error(f"depth_texture.compare_func: give a string ('<=', '<', '>=', '>', '==', '!=', '0', '1', "
-                        f"or '' for none), not {value!r}")
-        self._compare = COMPARE_FUNCS.get(value, ts.NO_COMPARE)
-        self._compare_func = value if value in COMPARE_FUNCS else ""
-        self._changed()
-
-    @property
-    def swizzle(self):
-        return self._swizzle
-
-    @swizzle.setter
-    def swizzle(self, value):
-        raise Error("depth_texture.swizzle: cannot set swizzle for depth textures")
+    compare_func = depth_compare_property()
+    swizzle = depth_swizzle_property()
 
     def _texels_in(self, data, width, height, alignment, what):
         data = as_bytes(data)

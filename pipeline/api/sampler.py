@@ -5,7 +5,7 @@ import numpy as np
 from ..sampling import texture_state as ts
 from . import constants
 from .errors import Error
-from .texture_base import check_anisotropy, check_filter, check_repeat
+from .texture_base import COMPARE_FUNCS, check_anisotropy, check_filter, check_repeat
 
 
 class Sampler:
@@ -51,10 +51,14 @@ class Sampler:
 
     @compare_func.setter
     def compare_func(self, value):
-        if value not in ("?", ""):
-            raise Error("sampler.compare_func: depth comparison is for depth textures, which the emulator does not "
-                        "support yet")
-        self._compare_func = "?"          # what moderngl reports with no comparison
+        """moderngl.cpp:3176-3198: '<=' '<' '>=' '>' '==' '!=' '0' '1' set GL_COMPARE_REF_TO_TEXTURE with that
+        function; any other string turns comparison off, reported as '?' (moderngl's default); a non-string is
+        refused ("invalid compare function")."""
+        if not isinstance(value, str):
+            raise Error(f"sampler.compare_func: invalid compare function {value!r} (give '<=', '<', '>=', '>', '==', "
+                        "'!=', '0', '1', or '?' for none)")
+        self._compare = COMPARE_FUNCS.get(value, ts.NO_COMPARE)
+        self._compare_func = value if value in COMPARE_FUNCS else "?"
 
     @property
     def border_color(self):

@@ -4,9 +4,8 @@ import numpy as np
 from ..sampling import texel_formats
 from ..sampling import texture_state as ts
 from .errors import Error, as_bytes
-from .texture_base import (SWIZZLE_LETTERS, TextureBase, anisotropy_property, check_alignment,  # noqa: F401
-                           check_anisotropy, check_components, check_filter, check_repeat, check_size, copy_into,
-                           expected_size, pack_rows, parse_rect, repeat_property, unpack_rows)
+from .texture_base import (TextureBase, anisotropy_property, check_alignment, check_components, check_size,
+                           copy_into, expected_size, pack_rows, parse_rect, repeat_property, unpack_rows)
 
 
 class Texture(TextureBase):

@@ -12,6 +12,7 @@ The storage every texture keeps, which sampling.binding reads:
   version       bumped by every change of texels or state: the bindings are cached by it
   _wraps()      the wrap modes GL has along s, t and r (what repeat_x, _y, _z report may differ: a depth
                 texture reports False, False while GL has REPEAT, moderngl.cpp:3977)
+  _compare      the comparison GL has (texture_state NO_COMPARE, or NEVER to ALWAYS)
 and filter, swizzle, compare_func ('' when there is none), repeat_x, repeat_y (repeat_z on 3D)."""
 import numpy as np
 
@@ -22,6 +23,9 @@ from .errors import Error
 
 _ALIGNMENTS = (1, 2, 4, 8)
 SWIZZLE_LETTERS = "RGBA01"
+# moderngl's compare_func strings (moderngl.cpp:459-469) and the comparison each sets
+COMPARE_FUNCS = {"<=": ts.LEQUAL, "<": ts.LESS, ">=": ts.GEQUAL, ">": ts.GREATER, "==": ts.EQUAL,
+                 "!=": ts.NOTEQUAL, "0": ts.NEVER, "1": ts.ALWAYS}
 
 
 def expected_size(width, height, components, texel_format, alignment, layers=1):
@@ -150,6 +154,8 @@ class TextureBase:
 
     _target = ts.TEXTURE_2D
     _what = "texture"
+    _compare = ts.NO_COMPARE          # GL_TEXTURE_COMPARE_MODE/FUNC as GL has them (a depth texture's may differ
+                                      # from what compare_func reports: a depth cube's)
 
     def _start(self, ctx, components, texel_format, dtype, level0, repeat=(True, True, True)):
         """moderngl's creation: level 0, filter (LINEAR, LINEAR) for f1/f2/f4 or (NEAREST, NEAREST) for the
@@ -271,4 +277,32 @@ def anisotropy_property():
     def set(self, value):
         self._anisotropy = check_anisotropy(value, f"{self._what}.anisotropy")
         self._changed()
+    return property(get, set)
+
+
+def depth_compare_property():
+    """A depth texture's compare_func (moderngl.cpp:4608-4643): one of '<=' '<' '>=' '>' '==' '!=' '0' '1' sets
+    GL_COMPARE_REF_TO_TEXTURE with that function (_compare); any other string ('' too) turns comparison off,
+    which moderngl then reports as '?' and the emulator as ''."""
+    def get(self):
+        return self._compare_func
+
+    def set(self, value):
+        if not isinstance(value, str):
+            raise Error(f"{self._what}.compare_func: give a string ('<=', '<', '>=', '>', '==', '!=', '0', '1', "
+                        f"or '' for none), not {value!r}")
+        self._compare = COMPARE_FUNCS.get(value, ts.NO_COMPARE)
+        self._compare_func = value if value in COMPARE_FUNCS else ""
+        self._changed()
+    return property(get, set)
+
+
+def depth_swizzle_property():
+    """A depth texture's swizzle: GL's RGBA, which moderngl neither reports nor lets be set ("cannot set swizzle
+    for depth textures", moderngl.cpp:4523-4606)."""
+    def get(self):
+        return self._swizzle
+
+    def set(self, value):
+        raise Error(f"{self._what}.swizzle: cannot set swizzle for depth textures")
     return property(get, set)

@@ -115,6 +115,26 @@ def test_3d_slices_written_and_read_back_as_in_moderngl():
     assert emulated == expected
 
 
+@pytest.mark.gl
+def test_a_samplers_compare_func_is_moderngls():
+    def reported(ctx):
+        sampler = ctx.sampler()
+        found = [sampler.compare_func]
+        for func in ("<=", "<", ">=", ">", "==", "!=", "0", "1", "", "xyz", "?"):
+            sampler.compare_func = func
+            found.append(sampler.compare_func)
+        return found
+
+    emulated, expected = on_both(reported)
+    assert emulated == expected
+    sampler = pipeline.create_context().sampler(compare_func=">=")
+    assert sampler._compare == ts.GEQUAL
+    sampler.compare_func = ""
+    assert sampler._compare == ts.NO_COMPARE
+    with pytest.raises(Error, match="invalid compare function"):
+        sampler.compare_func = None
+
+
 def _state(texture, names):
     return {name: getattr(texture, name) for name in names}
 
@@ -221,6 +241,27 @@ def test_depth_texels_are_stored_as_z24_and_read_back_as_in_moderngl():
     assert emulated == expected
 
 
+@pytest.mark.gl
+def test_depth_cube_faces_are_stored_as_z24_and_read_back_as_in_moderngl():
+    def depths(ctx):
+        rng = np.random.default_rng(8)
+        values = _depths(500, rng)[:6 * 9 * 9]
+        cube = ctx.depth_texture_cube((9, 9), values.tobytes())
+        found = [cube.filter, cube.compare_func, cube.depth, cube.components, cube.dtype, cube.size]
+        cube.write(2, np.full(6, 0.3, np.float32).tobytes(), viewport=(4, 5, 3, 2))
+        found += [cube.read(face) for face in range(6)]
+        cube.compare_func = ">"
+        found.append(cube.compare_func)
+        return found
+
+    emulated, expected = on_both(depths)
+    assert emulated == expected
+    cube = pipeline.create_context().depth_texture_cube((2, 2))
+    assert cube._compare == ts.NO_COMPARE and cube._target == ts.TEXTURE_CUBE   # moderngl sets no comparison
+    cube.compare_func = "<"
+    assert cube._compare == ts.LESS and cube._levels[0].shape == (6, 2, 2, 1)
+
+
 def _scene(ctx, fbo):
     """Two overlapping triangles with different depths, drawn with the depth test and depth writes."""
     prog = library_program(ctx, "clip_space")
@@ -319,8 +360,10 @@ def test_bad_input_names_the_problem():
         depth.swizzle = "RRRR"
     with pytest.raises(Error, match="not supported"):
         depth.build_mipmaps()
-    with pytest.raises(Error, match="not supported"):
-        ctx.depth_texture_cube((2, 2))
+    with pytest.raises(Error, match="data size mismatch 216 != 288"):
+        ctx.depth_texture_cube((3, 3), bytes(216), alignment=8)
+    with pytest.raises(Error, match="cannot set swizzle for depth textures"):
+        ctx.depth_texture_cube((3, 3)).swizzle = "R"
     with pytest.raises(Error, match="colour attachments must be"):
         ctx.framebuffer([ctx.texture((3, 2), 3)])
     with pytest.raises(Error, match="colour attachments must be"):
