@@ -26,7 +26,9 @@ from .shading.textures import texelFetch, texture, textureGrad, textureLod, text
 from .shading.types import (SAMPLER_TYPES, array, bvec2, bvec3, bvec4, float32, ivec2, ivec3, ivec4, mat2, mat3, mat4, struct, uint,
                             uvec2, uvec3, uvec4, vec2, vec3, vec4)
 
-sampler2D, isampler2D, usampler2D = (SAMPLER_TYPES[name] for name in ("sampler2D", "isampler2D", "usampler2D"))
+(sampler2D, isampler2D, usampler2D, samplerCube, sampler2DArray, sampler3D, sampler2DShadow) = (
+    SAMPLER_TYPES[name] for name in ("sampler2D", "isampler2D", "usampler2D", "samplerCube", "sampler2DArray",
+                                     "sampler3D", "sampler2DShadow"))
 
 __all__ = [
     # types
@@ -50,7 +52,8 @@ __all__ = [
     # derivatives (fragment shaders)
     "dFdx", "dFdy", "fwidth",
     # samplers and texture lookup
-    "sampler2D", "isampler2D", "usampler2D", "textureSize", "texelFetch", "texture", "textureLod", "textureProj",
+    "sampler2D", "isampler2D", "usampler2D", "samplerCube", "sampler2DArray", "sampler3D", "sampler2DShadow",
+    "textureSize", "texelFetch", "texture", "textureLod", "textureProj",
     "textureGrad",
     # interpolation qualifiers and discard
     "smooth", "flat", "noperspective", "discard",

@@ -10,7 +10,8 @@ A signature is a tuple of parameter patterns and a result pattern:
   "V"  vec2, vec3 or vec4, the same wherever V appears ("outer": the square matrix of V's size)
   "IV", "UV"  an ivec or a uvec of 2 to 4 components, the same wherever it appears
   "B"  bvec2, bvec3 or bvec4, the same wherever B appears
-  "S2"  gsampler2D: sampler2D, isampler2D or usampler2D; "v2", "v4", "iv2" those vectors
+  "S2"  gsampler2D: sampler2D, isampler2D or usampler2D; "SC" samplerCube, "SA" sampler2DArray, "S3"
+        sampler3D, "SS" sampler2DShadow; "v2", "v4", "iv2", "iv3" those vectors
 A result may also be "BV" (the bvec of the call's vector size), "IT", "UT", "TI", "TU" (int, uint and float
 types of the size of T, I or U: floatBitsToInt(vec3) is an ivec3) and "G4" (what the sampler S2 gives: gvec4). An int or uint argument (scalar or vector)
 where a float type is expected is converted (GLSL 3.30 sections 4.1.10 and 6.1), when no signature takes it
@@ -51,11 +52,13 @@ class Builtin:
         return " or ".join(f"{self.spelling}({', '.join(p)})" for p, _ in self.signatures)
 
 
-_FIXED = {"f": "float", "i": "int", "u": "uint", "b": "bool", "v2": "vec2", "v3": "vec3", "v4": "vec4", "iv2": "ivec2"}
+_ONE_SAMPLER = {"SC": "samplerCube", "SA": "sampler2DArray", "S3": "sampler3D", "SS": "sampler2DShadow"}
+_FIXED = {"f": "float", "i": "int", "u": "uint", "b": "bool", "v2": "vec2", "v3": "vec3", "v4": "vec4", "iv2": "ivec2", "iv3": "ivec3"}
 _GENERIC = {"T": FLOAT_TYPES, "I": ("int", "ivec2", "ivec3", "ivec4"), "U": ("uint", "uvec2", "uvec3", "uvec4"),
             "M": MATRIX_TYPES, "V": ("vec2", "vec3", "vec4"), "IV": ("ivec2", "ivec3", "ivec4"),
             "UV": ("uvec2", "uvec3", "uvec4"), "B": ("bvec2", "bvec3", "bvec4"),
-            "S2": tuple(name for name, (_, coordinate, _) in SAMPLERS.items() if coordinate == 2)}
+            "S2": tuple(name for name, sampler in SAMPLERS.items() if sampler.target == "2D"),
+            **{pattern: (name,) for pattern, name in _ONE_SAMPLER.items()}}
 VECTOR_TYPES = _GENERIC["V"]
 BOOL_VECTOR_TYPES = _GENERIC["B"]
 
@@ -80,7 +83,7 @@ def _bind(parameters, arguments, literals, allow_conversion):
         if pattern not in _FIXED and generic.setdefault(pattern, argument) != argument:
             return None
     if "S2" in generic:
-        generic["G4"] = SAMPLERS[generic["S2"]][0]
+        generic["G4"] = SAMPLERS[generic["S2"]].result
     sizes = {vector_size(t) for p, t in generic.items() if p in ("V", "IV", "UV", "B")}
     if len(sizes) > 1:
         return None                                   # mix(vec3, vec3, bvec2)
@@ -91,6 +94,11 @@ def _bind(parameters, arguments, literals, allow_conversion):
                             "UT": vector_type("uint", n), "TI": vector_type("float", n),
                             "TU": vector_type("float", n)})
     return generic, converted
+
+
+def _with_bias(*signatures):
+    """Each lookup signature, then each with a float bias last (GLSL 3.30 section 8.7's [, float bias])."""
+    return signatures + tuple((parameters + ("f",), result) for parameters, result in signatures)
 
 
 def _declare(signatures, *names, **options):
@@ -147,14 +155,18 @@ BUILTINS = {
     **_declare(((("V", "V"), "outer"),), "outerProduct"),     # square only: the dialect has no mat2x3
     # derivatives (8.8): fragment shaders only (compiler/quads.py computes them)
     **_declare(_T1, "dFdx", "dFdy", "fwidth"),
-    # texture lookup (8.7), two-dimensional so far
-    **_declare(((("S2", "i"), "iv2"),), "textureSize"),
-    **_declare(((("S2", "iv2", "i"), "G4"),), "texelFetch"),
-    **_declare(((("S2", "v2"), "G4"), (("S2", "v2", "f"), "G4")), "texture"),
-    **_declare(((("S2", "v3"), "G4"), (("S2", "v4"), "G4"), (("S2", "v3", "f"), "G4"), (("S2", "v4", "f"), "G4")),
+    # texture lookup (8.7)
+    **_declare(((("S2", "i"), "iv2"), (("SC", "i"), "iv2"), (("SS", "i"), "iv2"), (("SA", "i"), "iv3"),
+                (("S3", "i"), "iv3")), "textureSize"),
+    **_declare(((("S2", "iv2", "i"), "G4"), (("SA", "iv3", "i"), "v4"), (("S3", "iv3", "i"), "v4")), "texelFetch"),
+    **_declare(_with_bias((("S2", "v2"), "G4"), (("SC", "v3"), "v4"), (("SA", "v3"), "v4"), (("S3", "v3"), "v4"),
+                          (("SS", "v3"), "f")), "texture"),
+    **_declare(_with_bias((("S2", "v3"), "G4"), (("S2", "v4"), "G4"), (("S3", "v4"), "v4"), (("SS", "v4"), "f")),
                "textureProj"),
-    **_declare(((("S2", "v2", "v2", "v2"), "G4"),), "textureGrad"),
-    **_declare(((("S2", "v2", "f"), "G4"),), "textureLod"),
+    **_declare(((("S2", "v2", "v2", "v2"), "G4"), (("SC", "v3", "v3", "v3"), "v4"), (("SA", "v3", "v2", "v2"), "v4"),
+                (("S3", "v3", "v3", "v3"), "v4"), (("SS", "v3", "v2", "v2"), "f")), "textureGrad"),
+    **_declare(((("S2", "v2", "f"), "G4"), (("SC", "v3", "f"), "v4"), (("SA", "v3", "f"), "v4"),
+                (("S3", "v3", "f"), "v4"), (("SS", "v3", "f"), "f")), "textureLod"),
 }
 
 FRAGMENT_ONLY = ("dFdx", "dFdy", "fwidth")

@@ -16,6 +16,7 @@ from ..kernels import denormals, fragment_loop, interface, vertex_loop
 from .errors import ShaderCompileError, explain
 from . import quads, typecheck
 from .transform import python_shader, transform
+from ..sampling.texture_state import VIEWS
 
 PACKAGE = Path(__file__).resolve().parent.parent
 CACHE_DIR = Path(os.environ.get("PIPELINE_CACHE_DIR", PACKAGE.parent / ".cache"))
@@ -27,13 +28,13 @@ KERNEL_SOURCES = ("compiler", "kernels", "shading", "sampling", "geometry", "ras
 _registry = {}   # module key -> (vertex dispatcher, fragment dispatcher), read by the generated modules
 _struct_registry = {}   # module key -> the program's uniform struct classes, read by the generated modules
 
-IMPORTS = """\
+IMPORTS = f"""\
 import numpy as np
 from numba import prange
 from pipeline.shading.types import vec2, vec3, vec4, ivec2, ivec3, ivec4, uvec2, uvec3, uvec4, bvec2, bvec3, bvec4
 from pipeline.shading.storage import *
 from pipeline.shading.integer import floatBitsToInt, uint_wrap
-from pipeline.sampling.texture_state import TextureView
+from pipeline.sampling.texture_state import {', '.join(view.__name__ for view in VIEWS.values())}
 from pipeline.kernels.jit import kernel, parallel_kernel
 from pipeline.kernels.denormals import flush_denormals, restore_fp_state
 from pipeline.raster.rasterizer import snap, signed_area, edge_setup, pixel_bounds, row_span, owns_rows, BAND_BITS
@@ -163,6 +164,8 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW):
         module.run_vertex_shader.compile(interface.vertex_kernel(program).signature)
         module.run_fragment_stage.compile(interface.fragment_kernel(program).signature)
     except (numba.core.errors.NumbaError, numba.core.errors.UnsupportedBytecodeError) as error:
+        if os.environ.get("PIPELINE_NUMBA_ERRORS"):      # for work on the pipeline: Numba's whole message
+            print(error, file=sys.stderr)
         raise ShaderCompileError(explain(error, program)) from None
     return CompiledProgram(program, module.run_vertex_shader, module.run_fragment_stage, False,
                            _builtins(vertex_types, fragment_types))

@@ -3,6 +3,7 @@ batch, reading attributes from flat float32/int32 arrays and writing clip positi
 (S, K) as flat float32 arrays, with each vertex's outcode (geometry.clipping.outcode) and window coordinates
 (geometry.viewport.window_of_shaded_vertex), as llvmpipe's draw JIT does. Generated source; its parameters
 are declared in kernels.interface."""
+from ..sampling.texture_state import VIEWS
 from ..shading.types import SAMPLERS, array_parts, component_type, size_with_structs, vector_size
 from .interface import check_template, user_name
 
@@ -70,7 +71,8 @@ def uniform_loads(program, shader, indent):
     structs = struct_names(program)
     loads = []
     for i, v in enumerate(shader.uniforms):
-        value = f"TextureView({user_name('texels', i)}, {user_name('texture', i)}, {user_name('texture_floats', i)})" \
+        value = f"{VIEWS[SAMPLERS[v.type].target].__name__}({user_name('texels', i)}, {user_name('texture', i)}, " \
+                f"{user_name('texture_floats', i)})" \
             if v.type in SAMPLERS else load_expression(v, user_name('uniform', i), 0, structs)
         loads.append(f"{indent}{user_name('uniform_value', i)} = {value}")
     return "\n".join(loads) or f"{indent}pass"

@@ -9,8 +9,8 @@ from numba.extending import register_jitable
 from ..shading.integer import int_of_float, int_wrap
 from ..shading.llvmpipe_math import _floor, _rint
 from . import texture_state as ts
-from .float_path import _BELOW_ONE
-from .texel_fetch import level_fields
+from .float_path import _BELOW_ONE, power_of_two
+from .texel_fetch import image_offset, level_depth, level_fields
 
 _256 = np.float32(256.0)
 
@@ -63,18 +63,25 @@ def _byte(texels, index):
 
 
 @register_jitable
-def filter_level(texels, ints, level, s, t, linear):
-    """The four channels of one level, filtered, as bytes (int64), in order r, g, b, a."""
-    offset, width, height = level_fields(ints, level)
+def filter_level(texels, ints, level, image, s, t, linear):
+    """The four channels of image `image` (an array's layer, a cube's face; 0 in 2D) of one level, filtered, as
+    bytes (int64), in order r, g, b, a."""
+    offset, width, height = image_offset(ints, level, image)
     _, width0, height0 = level_fields(ints, 0)
-    pot_s, pot_t = width0 & (width0 - 1) == 0, height0 & (height0 - 1) == 0   # the base level's sizes decide
+    pot_s, pot_t = power_of_two(width0), power_of_two(height0)   # the base level's sizes decide
     wrap_s, wrap_t = ints[ts.WRAP_S], ints[ts.WRAP_T]
     if not linear:
         x, y = nearest_index(s, width, wrap_s, pot_s), nearest_index(t, height, wrap_t, pot_t)
         at = offset + (y * width + x) * 4
         return _byte(texels, at), _byte(texels, at + 1), _byte(texels, at + 2), _byte(texels, at + 3)
-    x0, x1, ws = linear_indices(s, width, wrap_s, pot_s)
-    y0, y1, wt = linear_indices(t, height, wrap_t, pot_t)
+    return _bilinear(texels, offset, width, linear_indices(s, width, wrap_s, pot_s),
+                     linear_indices(t, height, wrap_t, pot_t))
+
+
+@register_jitable
+def _bilinear(texels, offset, width, s_taps, t_taps):
+    x0, x1, ws = s_taps
+    y0, y1, wt = t_taps
     a00, a01 = offset + (y0 * width + x0) * 4, offset + (y0 * width + x1) * 4
     a10, a11 = offset + (y1 * width + x0) * 4, offset + (y1 * width + x1) * 4
     r = lerp(wt, lerp(ws, _byte(texels, a00), _byte(texels, a01)), lerp(ws, _byte(texels, a10), _byte(texels, a11)))
@@ -85,3 +92,24 @@ def filter_level(texels, ints, level, s, t, linear):
     a = lerp(wt, lerp(ws, _byte(texels, a00 + 3), _byte(texels, a01 + 3)),
              lerp(ws, _byte(texels, a10 + 3), _byte(texels, a11 + 3)))
     return r, g, b, a
+
+
+@register_jitable
+def filter_volume(texels, ints, level, s, t, r, linear):
+    """One level of a 3D texture, as bytes: the texel of (s, t, r), or the bilinear byte lerps on slices z0 and
+    z1 and then the lerp between them with r's 8-bit weight (lp_bld_sample_aos.c lp_build_reduce_filter_3d)."""
+    offset, width, height = level_fields(ints, level)
+    depth = level_depth(ints, level)
+    _, width0, height0 = level_fields(ints, 0)
+    pot_s, pot_t, pot_r = power_of_two(width0), power_of_two(height0), power_of_two(level_depth(ints, 0))
+    wrap_s, wrap_t, wrap_r = ints[ts.WRAP_S], ints[ts.WRAP_T], ints[ts.WRAP_R]
+    plane = width * height * 4
+    if not linear:
+        x, y = nearest_index(s, width, wrap_s, pot_s), nearest_index(t, height, wrap_t, pot_t)
+        at = offset + nearest_index(r, depth, wrap_r, pot_r) * plane + (y * width + x) * 4
+        return _byte(texels, at), _byte(texels, at + 1), _byte(texels, at + 2), _byte(texels, at + 3)
+    s_taps, t_taps = linear_indices(s, width, wrap_s, pot_s), linear_indices(t, height, wrap_t, pot_t)
+    z0, z1, wr = linear_indices(r, depth, wrap_r, pot_r)
+    r0, g0, b0, a0 = _bilinear(texels, offset + z0 * plane, width, s_taps, t_taps)
+    r1, g1, b1, a1 = _bilinear(texels, offset + z1 * plane, width, s_taps, t_taps)
+    return lerp(wr, r0, r1), lerp(wr, g0, g1), lerp(wr, b0, b1), lerp(wr, a0, a1)

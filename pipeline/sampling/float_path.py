@@ -14,7 +14,7 @@ from numba.extending import register_jitable
 from ..shading.integer import int_of_float, int_wrap
 from ..shading.llvmpipe_math import _floor, fused_multiply_add
 from . import texture_state as ts
-from .texel_fetch import level_fields
+from .texel_fetch import image_offset, level_depth, level_fields
 from .texel_formats import UNORM8, UNORM8_SCALE
 
 _BELOW_ONE = np.float32(0.99999994)    # 0x3F7FFFFF: lp_build_fract_safe's clamp
@@ -115,13 +115,12 @@ def taps(u, size, wrap, power_of_two, linear):
 
 
 @register_jitable
-def filter_level(view, level, s, t, linear):
-    """The four channels (float32) of one level, filtered."""
-    ints = view.ints
-    offset, width, height = level_fields(ints, level)
-    _, width0, height0 = level_fields(ints, 0)            # power of two: the base level's sizes decide
-    s_taps = taps(s, width, ints[ts.WRAP_S], width0 & (width0 - 1) == 0, linear)
-    t_taps = taps(t, height, ints[ts.WRAP_T], height0 & (height0 - 1) == 0, linear)
+def power_of_two(size):
+    return size & (size - 1) == 0
+
+
+@register_jitable
+def _filtered(view, offset, width, height, s_taps, t_taps, linear):
     return (filter_channel(view, offset, width, height, s_taps, t_taps, linear, 0),
             filter_channel(view, offset, width, height, s_taps, t_taps, linear, 1),
             filter_channel(view, offset, width, height, s_taps, t_taps, linear, 2),
@@ -129,12 +128,50 @@ def filter_level(view, level, s, t, linear):
 
 
 @register_jitable
+def filter_level(view, level, image, s, t, linear):
+    """The four channels (float32) of image `image` (an array's layer, a cube's face; 0 in 2D) of one level,
+    filtered."""
+    ints = view.ints
+    offset, width, height = image_offset(ints, level, image)
+    _, width0, height0 = level_fields(ints, 0)            # power of two: the base level's sizes decide
+    s_taps = taps(s, width, ints[ts.WRAP_S], power_of_two(width0), linear)
+    t_taps = taps(t, height, ints[ts.WRAP_T], power_of_two(height0), linear)
+    return _filtered(view, offset, width, height, s_taps, t_taps, linear)
+
+
+@register_jitable
+def filter_volume(view, level, s, t, r, linear):
+    """The four channels (float32) of one level of a 3D texture, filtered: x, then y on the slices, then
+    fma(wr, c1 - c0, c0) between them (lp_bld_sample_soa.c:1678-1745); a slice outside a CLAMP_TO_BORDER r
+    has the border colour in every tap."""
+    ints = view.ints
+    offset, width, height = level_fields(ints, level)
+    depth = level_depth(ints, level)
+    _, width0, height0 = level_fields(ints, 0)
+    s_taps = taps(s, width, ints[ts.WRAP_S], power_of_two(width0), linear)
+    t_taps = taps(t, height, ints[ts.WRAP_T], power_of_two(height0), linear)
+    z0, z1, weight = taps(r, depth, ints[ts.WRAP_R], power_of_two(level_depth(ints, 0)), linear)
+    r0, g0, b0, a0 = _slice(view, offset, width, height, depth, z0, s_taps, t_taps, linear)
+    if not linear:
+        return r0, g0, b0, a0
+    r1, g1, b1, a1 = _slice(view, offset, width, height, depth, z1, s_taps, t_taps, linear)
+    return lerp(weight, r0, r1), lerp(weight, g0, g1), lerp(weight, b0, b1), lerp(weight, a0, a1)
+
+
+@register_jitable
+def _slice(view, offset, width, height, depth, z, s_taps, t_taps, linear):
+    if z < 0 or z >= depth:            # every tap the border's, still lerped (a NaN weight gives NaN)
+        return _filtered(view, offset, 0, 0, s_taps, t_taps, linear)
+    return _filtered(view, offset + z * width * height * 4, width, height, s_taps, t_taps, linear)
+
+
+@register_jitable
 def nearest_texel_index(ints, level, s, t):
     """An integer texture's texel at (s, t) (integer textures filter with NEAREST only), or -1 for the border."""
     offset, width, height = level_fields(ints, level)
     _, width0, height0 = level_fields(ints, 0)
-    x, outside_x = nearest_index(s, width, ints[ts.WRAP_S], width0 & (width0 - 1) == 0)
-    y, outside_y = nearest_index(t, height, ints[ts.WRAP_T], height0 & (height0 - 1) == 0)
+    x, outside_x = nearest_index(s, width, ints[ts.WRAP_S], power_of_two(width0))
+    y, outside_y = nearest_index(t, height, ints[ts.WRAP_T], power_of_two(height0))
     if outside_x or outside_y:
         return -1
     return offset + (y * width + x) * 4

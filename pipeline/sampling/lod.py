@@ -17,7 +17,7 @@ from ..shading.integer import floatBitsToInt, intBitsToFloat, int_of_float
 from ..shading.llvmpipe_math import _floor, _rint
 from . import texture_state as ts
 from .float_path import _maxps, _minps
-from .texel_fetch import level_fields
+from .texel_fetch import level_depth, level_fields
 
 _ZERO = np.float32(0.0)
 _HALF = np.float32(0.5)
@@ -74,6 +74,35 @@ def gradient_rho2(ints, dsdx, dtdx, dsdy, dtdy):
     NaN rho^2 is 0 (lp_bld_sample.c:377-425)."""
     rho2 = _rho2(ints, dsdx, dtdx, dsdy, dtdy)
     return _ZERO if exponent(rho2) == _INFINITE_EXPONENT else rho2    # lp_build_is_inf_or_nan
+
+
+@register_jitable
+def _rho2_volume(ints, dsdx, dtdx, drdx, dsdy, dtdy, drdy):
+    """A 3D texture's: ((W*ds)^2 + (H*dt)^2) + (D*dr)^2 per axis, D the base level's depth
+    (lp_bld_sample.c:456-500)."""
+    level = ints[ts.BASE_LEVEL]
+    _, width, height = level_fields(ints, level)
+    width, height, depth = np.float32(width), np.float32(height), np.float32(level_depth(ints, level))
+    rho_x = _scaled_square(dsdx, width) + _scaled_square(dtdx, height) + _scaled_square(drdx, depth)
+    rho_y = _scaled_square(dsdy, width) + _scaled_square(dtdy, height) + _scaled_square(drdy, depth)
+    return _maxps(rho_x, rho_y)
+
+
+@register_jitable
+def volume_quad_rho2(ints, p0, p1, p2):
+    """quad_rho2 of a 3D texture, from the (s, t, r) of lanes 0, 1 and 2."""
+    s0, t0, r0 = p0
+    s1, t1, r1 = p1
+    s2, t2, r2 = p2
+    return _rho2_volume(ints, np.float32(s1) - s0, np.float32(t1) - t0, np.float32(r1) - r0,
+                        np.float32(s2) - s0, np.float32(t2) - t0, np.float32(r2) - r0)
+
+
+@register_jitable
+def volume_gradient_rho2(ints, dx, dy):
+    """gradient_rho2 of a 3D texture, from dPdx and dPdy as (s, t, r)."""
+    rho2 = _rho2_volume(ints, dx[0], dx[1], dx[2], dy[0], dy[1], dy[2])
+    return _ZERO if exponent(rho2) == _INFINITE_EXPONENT else rho2
 
 
 @register_jitable

@@ -9,10 +9,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-UNORM8, FLOAT, INT, UINT = range(4)           # how a format's values reach a shader (texture state FORMAT)
+UNORM8, FLOAT, INT, UINT, DEPTH24 = range(5)  # how a format's values reach a shader (texture state FORMAT)
 # an 8-bit value as a shader reads it: float(x) * (float)(1.0 / 255), one rounding (lp_bld_conv.c,
 # lp_build_unsigned_norm_to_float; 126 of the 256 values differ from a correctly rounded x / 255)
 UNORM8_SCALE = np.float32(1.0 / 255.0)
+# a depth texture's Z24 value as a shader reads it: float(z) * float32(1 / 16777215) (0x33800001), the same
+# function's 24-bit case (notes/llvmpipe-sampling-cube-array-3d-shadow.md section 2.1)
+Z24_SCALE = np.float32(1.0 / 16777215.0)
+Z24_MAX = 16777215
 
 
 @dataclass(frozen=True)
@@ -48,6 +52,8 @@ FORMATS = {
     "i2": TexelFormat("i2", np.int16, INT, _names("16", "I")),
     "i4": TexelFormat("i4", np.int32, INT, _names("32", "I")),
 }
+# ctx.depth_texture's: GL_DEPTH_COMPONENT24, held as Z24 values (uint32), one component
+DEPTH_FORMAT = TexelFormat("f4", np.uint32, DEPTH24, ("GL_DEPTH_COMPONENT24",) * 4)
 
 
 def texel_format(dtype, what):
@@ -61,14 +67,20 @@ def texel_format(dtype, what):
 
 def sampled_copy(levels, texel_format):
     """Every level's texels, one after another, four channels each (the missing ones 0: the texture's
-    swizzle never reads them), as the sampling functions read them; and each level's offset in it."""
+    swizzle never reads them), as the sampling functions read them; and each level's offset in it. A level is
+    (height, width, components) in 2D, (images, height, width, components) for the other targets; a depth
+    texture's Z24 values are read as float(z) * Z24_SCALE."""
+    levels = [level if level.ndim == 4 else level[None] for level in levels]
     offsets, total = [], 0
     for level in levels:
         offsets.append(total)
-        total += level.shape[0] * level.shape[1] * 4
+        total += level.shape[0] * level.shape[1] * level.shape[2] * 4
     flat = np.zeros(max(total, 4), texel_format.sampled_type)
     for level, offset in zip(levels, offsets):
-        height, width, components = level.shape
-        view = flat[offset:offset + height * width * 4].reshape(height, width, 4)
-        view[..., :components] = level          # a uint's and an int's value, a half's float, a byte's value
+        images, height, width, components = level.shape
+        view = flat[offset:offset + images * height * width * 4].reshape(images, height, width, 4)
+        if texel_format.kind == DEPTH24:
+            view[..., 0] = level[..., 0].astype(np.float32) * Z24_SCALE
+        else:
+            view[..., :components] = level      # a uint's and an int's value, a half's float, a byte's value
     return flat, offsets

@@ -5,6 +5,7 @@ round every step to float32 exactly as the compiled code does (pipeline.shading.
 the same classes Numba value types), and the opaque sampler types. Also the type facts the rest of the
 pipeline uses: TYPES, SAMPLERS, size() and is_integer()."""
 import math
+from collections import namedtuple
 import operator
 
 import numpy as np
@@ -554,8 +555,14 @@ class _Sampler:
         raise TypeError(f"{self.glsl_name} is a uniform's type: a shader cannot make one")
 
 
-# sampler type -> (what texture() returns, components of texture()'s coordinate, of textureSize's result)
-SAMPLERS = {"sampler2D": ("vec4", 2, 2), "isampler2D": ("ivec4", 2, 2), "usampler2D": ("uvec4", 2, 2)}
+SamplerType = namedtuple("SamplerType", "result coordinate size target")
+SamplerType.__doc__ = """What texture() returns, the components of its coordinate and of textureSize's result,
+and the target (sampling.texture_state.VIEWS: 2D, cube, array, 3D, shadow)."""
+SAMPLERS = {"sampler2D": SamplerType("vec4", 2, 2, "2D"), "isampler2D": SamplerType("ivec4", 2, 2, "2D"),
+            "usampler2D": SamplerType("uvec4", 2, 2, "2D"), "samplerCube": SamplerType("vec4", 3, 2, "cube"),
+            "sampler2DArray": SamplerType("vec4", 3, 3, "array"), "sampler3D": SamplerType("vec4", 3, 3, "3D"),
+            # the coordinate's third component is the depth reference
+            "sampler2DShadow": SamplerType("float", 3, 2, "shadow")}
 SAMPLER_TYPES = {name: type(name, (_Sampler,), {"glsl_name": name, "__doc__": f"GLSL's {name}."})
                  for name in SAMPLERS}
 

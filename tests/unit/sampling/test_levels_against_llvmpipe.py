@@ -15,8 +15,10 @@ import numpy as np
 import pytest
 
 from pipeline.kernels.denormals import flushed_denormals
-from pipeline.sampling.filtering import lookup, lookup_biased, lookup_gradient, lookup_implicit
-from pipeline.sampling.lod import quad_rho2
+from pipeline.sampling.filtering import IMAGES
+from pipeline.sampling.lod import gradient_rho2, quad_rho2
+
+lookup, lookup_implicit, lookup_biased, lookup_gradient = IMAGES
 from pipeline.tools import reference
 
 from .views import level_count, mipmapped_view, random_levels
@@ -170,14 +172,15 @@ def _emulated(view, data, grads, kind, out):
         for x in range(data.shape[1]):
             s, t, z = data[y, x, 0], data[y, x, 1], data[y, x, 2]
             if kind == 0:
-                channels = lookup(view, s, t, z, True)
+                channels = lookup(view, (s, t, 0), z, True)
             elif kind == 3:
-                channels = lookup_gradient(view, s, t, grads[y, x, 0], grads[y, x, 1], grads[y, x, 2], grads[y, x, 3])
+                channels = lookup_gradient(view, (s, t, 0), gradient_rho2(view.ints, grads[y, x, 0], grads[y, x, 1],
+                                                                         grads[y, x, 2], grads[y, x, 3]))
             else:
                 left, bottom = x - x % 2, y - y % 2
                 rho2 = quad_rho2(view.ints, data[bottom, left, 0], data[bottom, left, 1], data[bottom, left + 1, 0],
                                  data[bottom, left + 1, 1], data[bottom + 1, left, 0], data[bottom + 1, left, 1])
-                channels = lookup_implicit(view, s, t, rho2) if kind == 1 else lookup_biased(view, s, t, rho2, z)
+                channels = lookup_implicit(view, (s, t, 0), rho2) if kind == 1 else lookup_biased(view, (s, t, 0), rho2, z)
             for channel in range(4):
                 out[y, x, channel] = channels[channel]
 
