@@ -22,7 +22,9 @@ from .shading.relational import (all, any, equal, greaterThan, greaterThanEqual,
 from .shading.scalar import (abs, acos, acosh, asin, asinh, atan, atanh, ceil, clamp, cos, cosh, degrees, exp, exp2,
                              floor, fma, fract, inversesqrt, log, log2, max, min, mod, modf, pow, radians, round,
                              roundEven, sign, sin, sinh, smoothstep, sqrt, step, tan, tanh, trunc)
-from .shading.textures import texelFetch, texture, textureGrad, textureLod, textureProj, textureSize
+from .shading.textures import (texelFetch, texelFetchOffset, texture, textureGrad, textureGradOffset, textureLod,
+                               textureLodOffset, textureOffset, textureProj, textureProjGrad, textureProjGradOffset,
+                               textureProjLod, textureProjLodOffset, textureProjOffset, textureSize)
 from .shading.types import (SAMPLER_TYPES, array, bvec2, bvec3, bvec4, float32, ivec2, ivec3, ivec4, mat2, mat3, mat4, struct, uint,
                             uvec2, uvec3, uvec4, vec2, vec3, vec4)
 
@@ -53,8 +55,9 @@ __all__ = [
     "dFdx", "dFdy", "fwidth",
     # samplers and texture lookup
     "sampler2D", "isampler2D", "usampler2D", "samplerCube", "sampler2DArray", "sampler3D", "sampler2DShadow",
-    "textureSize", "texelFetch", "texture", "textureLod", "textureProj",
-    "textureGrad",
+    "textureSize", "texelFetch", "texelFetchOffset", "texture", "textureOffset", "textureLod", "textureLodOffset",
+    "textureProj", "textureProjOffset", "textureProjLod", "textureProjLodOffset", "textureGrad", "textureGradOffset",
+    "textureProjGrad", "textureProjGradOffset",
     # interpolation qualifiers and discard
     "smooth", "flat", "noperspective", "discard",
 ]

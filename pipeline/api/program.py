@@ -4,6 +4,7 @@ import numpy as np
 from ..compiler.interface import Variable
 from ..compiler.kernel_module import compile_program
 from ..shading.types import array_parts, component_type, size
+from ..compiler import quads
 from ..compiler.link import link
 from ..kernels import fragment_loop
 from ..sampling import texture_state
@@ -170,10 +171,12 @@ def _refuse_what_is_not_emulated(name, unit, state, view, stage, builtins):
     decides per quad, which the emulator does (compiler/quads.py); textureLod never takes the 8-bit path then."""
     if state.constant or not state.image_filters_differ:
         return
-    if "textureLod" in builtins[stage]:
-        used = "textureLod"
-    elif stage == 1 and "texture" in builtins[stage] and not view.ints[texture_state.EIGHT_BIT]:
-        used = "texture"
+    explicit = builtins[stage] & {"textureLod", "textureLodOffset", "textureProjLod", "textureProjLodOffset"}
+    implicit = builtins[stage] & set(quads.IMPLICIT_LOOKUPS)
+    if explicit:
+        used = min(explicit)
+    elif stage == 1 and implicit and not view.ints[texture_state.EIGHT_BIT]:
+        used = min(implicit)
     else:
         return
     raise Error(f"render: uniform {name!r} (unit {unit}): {used}() with different min and mag filters "

@@ -49,7 +49,8 @@ class Builtin:
         return None
 
     def describe_signatures(self):
-        return " or ".join(f"{self.spelling}({', '.join(p)})" for p, _ in self.signatures)
+        return " or ".join(f"{self.spelling}({', '.join(_spelled(p) for p in parameters)})"
+                           for parameters, _ in self.signatures)
 
 
 _ONE_SAMPLER = {"SC": "samplerCube", "SA": "sampler2DArray", "S3": "sampler3D", "SS": "sampler2DShadow"}
@@ -61,6 +62,10 @@ _GENERIC = {"T": FLOAT_TYPES, "I": ("int", "ivec2", "ivec3", "ivec4"), "U": ("ui
             **{pattern: (name,) for pattern, name in _ONE_SAMPLER.items()}}
 VECTOR_TYPES = _GENERIC["V"]
 BOOL_VECTOR_TYPES = _GENERIC["B"]
+
+
+def _spelled(pattern):
+    return _FIXED.get(pattern) or _ONE_SAMPLER.get(pattern) or {"S2": "gsampler2D"}.get(pattern, pattern)
 
 
 def _accepts(pattern, argument):
@@ -94,6 +99,28 @@ def _bind(parameters, arguments, literals, allow_conversion):
                             "UT": vector_type("uint", n), "TI": vector_type("float", n),
                             "TU": vector_type("float", n)})
     return generic, converted
+
+
+# the lookups' (sampler, coordinate) -> result, by sampler: those with offsets, the cube's (none), projected ones
+_LOOKUPS = ((("S2", "v2"), "G4"), (("SA", "v3"), "v4"), (("S3", "v3"), "v4"), (("SS", "v3"), "f"))
+_CUBE = (("SC", "v3"), "v4")
+_PROJECTED = ((("S2", "v3"), "G4"), (("S2", "v4"), "G4"), (("S3", "v4"), "v4"), (("SS", "v4"), "f"))
+# per sampler: the offset's type, and the gradients' (textureGrad's dPdx and dPdy)
+_OFFSET = {"S2": "iv2", "SA": "iv2", "S3": "iv3", "SS": "iv2"}
+_GRADIENT = {"S2": "v2", "SA": "v2", "S3": "v3", "SS": "v2", "SC": "v3"}
+
+
+def _offset(signatures):
+    """Each signature with the sampler's texel offset last (GLSL 3.30 section 8.7's *Offset functions)."""
+    return tuple((parameters + (_OFFSET[parameters[0]],), result) for parameters, result in signatures)
+
+
+def _lod(signatures):
+    return tuple((parameters + ("f",), result) for parameters, result in signatures)
+
+
+def _gradients(signatures):
+    return tuple((parameters + (_GRADIENT[parameters[0]],) * 2, result) for parameters, result in signatures)
 
 
 def _with_bias(*signatures):
@@ -159,17 +186,28 @@ BUILTINS = {
     **_declare(((("S2", "i"), "iv2"), (("SC", "i"), "iv2"), (("SS", "i"), "iv2"), (("SA", "i"), "iv3"),
                 (("S3", "i"), "iv3")), "textureSize"),
     **_declare(((("S2", "iv2", "i"), "G4"), (("SA", "iv3", "i"), "v4"), (("S3", "iv3", "i"), "v4")), "texelFetch"),
-    **_declare(_with_bias((("S2", "v2"), "G4"), (("SC", "v3"), "v4"), (("SA", "v3"), "v4"), (("S3", "v3"), "v4"),
-                          (("SS", "v3"), "f")), "texture"),
-    **_declare(_with_bias((("S2", "v3"), "G4"), (("S2", "v4"), "G4"), (("S3", "v4"), "v4"), (("SS", "v4"), "f")),
-               "textureProj"),
-    **_declare(((("S2", "v2", "v2", "v2"), "G4"), (("SC", "v3", "v3", "v3"), "v4"), (("SA", "v3", "v2", "v2"), "v4"),
-                (("S3", "v3", "v3", "v3"), "v4"), (("SS", "v3", "v2", "v2"), "f")), "textureGrad"),
-    **_declare(((("S2", "v2", "f"), "G4"), (("SC", "v3", "f"), "v4"), (("SA", "v3", "f"), "v4"),
-                (("S3", "v3", "f"), "v4"), (("SS", "v3", "f"), "f")), "textureLod"),
+    **_declare(((("S2", "iv2", "i", "iv2"), "G4"), (("SA", "iv3", "i", "iv2"), "v4"), (("S3", "iv3", "i", "iv3"), "v4")),
+               "texelFetchOffset"),
+    **_declare(_with_bias(*_LOOKUPS, _CUBE), "texture"),
+    **_declare(_with_bias(*_offset(_LOOKUPS)), "textureOffset"),
+    **_declare(_with_bias(*_PROJECTED), "textureProj"),
+    **_declare(_with_bias(*_offset(_PROJECTED)), "textureProjOffset"),
+    **_declare(_lod(_LOOKUPS + (_CUBE,)), "textureLod"),
+    **_declare(_offset(_lod(_LOOKUPS)), "textureLodOffset"),
+    **_declare(_lod(_PROJECTED), "textureProjLod"),
+    **_declare(_offset(_lod(_PROJECTED)), "textureProjLodOffset"),
+    **_declare(_gradients(_LOOKUPS + (_CUBE,)), "textureGrad"),
+    **_declare(_offset(_gradients(_LOOKUPS)), "textureGradOffset"),
+    **_declare(_gradients(_PROJECTED), "textureProjGrad"),
+    **_declare(_offset(_gradients(_PROJECTED)), "textureProjGradOffset"),
 }
 
 FRAGMENT_ONLY = ("dFdx", "dFdy", "fwidth")
+# the lookups whose texel offset must be a constant expression (GLSL 3.30 section 8.7), by its argument's index;
+# and those that may end with a bias, by their arguments with one (a fragment shader's only)
+OFFSET_ARGUMENT = {"textureOffset": 2, "textureProjOffset": 2, "texelFetchOffset": 3, "textureLodOffset": 3,
+                   "textureProjLodOffset": 3, "textureGradOffset": 4, "textureProjGradOffset": 4}
+BIASED_ARGUMENTS = {"texture": 3, "textureProj": 3, "textureOffset": 4, "textureProjOffset": 4}
 
 # The dialect object each declaration describes (a shader may import a built-in under another name).
 BY_OBJECT = {id(getattr(glsl, name)): builtin for name, builtin in BUILTINS.items()}

@@ -22,7 +22,7 @@ in which llvmpipe runs the shader:
 dFdx(e) is e[1] - e[0] in lanes 0 and 1 and e[3] - e[2] in lanes 2 and 3; dFdy(e) is e[2] - e[0] in lanes 0 and
 2 and e[3] - e[1] in lanes 1 and 3; fwidth(e) = abs(dFdx(e)) + abs(dFdy(e)) (lp_bld_quad.c, NIR's lowering).
 
-texture() and textureProj take each lane's rho from the quad's coordinates (quad_rho2: in 2D one per quad, from
+texture(), textureProj and their Offset forms take each lane's rho from the quad's coordinates (quad_rho2: in 2D one per quad, from
 lanes 0, 1 and 2, lp_build_rho; a cube's per lane) and look up in each lane.
 A helper that makes such calls (itself or through its helpers) is rewritten too, and called with the lanes'
 mask. The function made of a fragment shader takes the four lanes' inputs (lane 0's, then lane 1's, ...) then
@@ -31,8 +31,9 @@ import ast
 from copy import deepcopy
 
 LANES = 4
-CROSS_LANE = ("dFdx", "dFdy", "fwidth", "texture", "textureProj")   # built-ins whose value in a lane reads the
-#                                                                     quad's others
+IMPLICIT_LOOKUPS = ("texture", "textureProj", "textureOffset", "textureProjOffset")   # lod from the quad
+# the built-ins whose value in a lane reads the quad's other lanes
+CROSS_LANE = ("dFdx", "dFdy", "fwidth") + IMPLICIT_LOOKUPS
 HELPER = "helper"            # what cross_lane() says of a call to a helper that makes cross-lane calls
 _DX = ((0, 1), (0, 1), (2, 3), (2, 3))                 # per lane: the lanes dFdx subtracts (minuend second)
 _DY = ((0, 2), (1, 3), (0, 2), (1, 3))
@@ -391,9 +392,10 @@ class QuadShader:
                 [_name(n, False) for n in self.alive + self.killed]
             statements.append(ast.Assign([ast.Tuple(targets, ast.Store())], ast.Call(node.func, arguments, [])))
             return result
-        if builtin in ("texture", "textureProj"):   # each lane's rho from the quad's coordinates (lp_build_rho)
-            sampler, coordinate, *bias = node.args
-            if builtin == "textureProj":                # nir_lower_tex: the coordinates times 1 / q first
+        if builtin in IMPLICIT_LOOKUPS:              # each lane's rho from the quad's coordinates (lp_build_rho)
+            sampler, coordinate, *rest = node.args
+            offset, bias = (rest[0], rest[1:]) if builtin.endswith("Offset") else (ast.Constant(0), rest)
+            if builtin.startswith("textureProj"):       # nir_lower_tex: the coordinates times 1 / q first
                 coordinate = _call(self.names["projected"], [sampler, coordinate])
             at, compute = self.materialize([self.in_lane(coordinate, k) for k in range(LANES)], "coordinate")
             statements += compute
@@ -402,8 +404,8 @@ class QuadShader:
                 self.names["quad_rho2"], [self.in_lane(sampler, 0)] + [_name(a) for a in at])))
             lookup = "quad_texture_biased" if bias else "quad_texture"
             statements += [_assign(self.lane(result, k), _call(self.names[lookup], [
-                self.in_lane(sampler, k), _name(at[k]), _name(rho[k]), *(self.in_lane(b, k) for b in bias)]))
-                for k in range(LANES)]
+                self.in_lane(sampler, k), _name(at[k]), _name(rho[k]), *(self.in_lane(b, k) for b in bias),
+                self.in_lane(offset, k)])) for k in range(LANES)]
             return result
         value, compute = self.materialize([self.in_lane(node.args[0], k) for k in range(LANES)], "value")
         statements += compute

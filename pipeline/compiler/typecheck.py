@@ -18,7 +18,7 @@ import numpy as np
 from ..shading import types as shading_types
 from ..shading.qualifiers import Qualified, discard
 from ..shading.types import MATRIX_TYPES, SCALAR_TYPES, VECTOR_TYPES, component_type, vector_size, vector_type
-from .builtins import BY_OBJECT, FLOAT_TYPES, FRAGMENT_ONLY, is_reserved
+from .builtins import BIASED_ARGUMENTS, BY_OBJECT, FLOAT_TYPES, FRAGMENT_ONLY, OFFSET_ARGUMENT, is_reserved
 from .errors import ShaderCompileError, located
 from .interface import module_helpers, source_tree
 
@@ -927,9 +927,12 @@ class _Checker:
             raise self.error(node.lineno, f"{builtin.name}({', '.join(arguments)}): no such built-in; it takes "
                                           f"{builtin.describe_signatures()}")
         result, converted = found
-        if builtin.name in ("texture", "textureProj") and len(arguments) == 3 and self.kind == "vertex":
+        if BIASED_ARGUMENTS.get(builtin.name) == len(arguments) and self.kind == "vertex":
             raise self.error(node.lineno, f"{builtin.name}() with a bias is for fragment shaders (GLSL 8.7: a vertex "
                                           "shader's lookups have no implicit level of detail to bias)")
+        if builtin.name in OFFSET_ARGUMENT and not self.constant_offset(node.args[OFFSET_ARGUMENT[builtin.name]]):
+            raise self.error(node.lineno, f"{builtin.name}(): the offset must be a constant expression (GLSL 3.30 "
+                                          "section 8.7), such as ivec2(1, -2) or a module constant")
         if builtin.name in FRAGMENT_ONLY and self.kind == "vertex":
             raise self.error(node.lineno, f"{builtin.name}() is for fragment shaders (GLSL 8.8: derivatives come "
                                           "from the fragment stage's quads)")
@@ -937,6 +940,14 @@ class _Checker:
         for i, to in converted.items():
             self.coerce(node.args[i], arguments[i], to)
         return result
+
+    def constant_offset(self, node):
+        """An int vector of int literals, or a module constant's name."""
+        if isinstance(node, ast.Name):
+            return node.id not in self.scope and _value_type(self.function.__globals__.get(node.id)) in (
+                "ivec2", "ivec3")
+        return isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and \
+            node.func.id in ("ivec2", "ivec3") and all(_constant_int(a) is not None for a in node.args)
 
     def construct(self, type_name, node, arguments):
         kinds = []

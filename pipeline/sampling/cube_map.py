@@ -184,7 +184,7 @@ def filter_level(view, level, face, s, t, linear):
     corner formula: llvmpipe applies it to a whole 8-pixel vector when any pixel of it has a corner; here per
     pixel)."""
     if not linear:
-        return float_path.filter_level(view, level, face, s, t, False)
+        return float_path.filter_level(view, level, face, s, t, False, 0, 0)
     offset, size, _ = level_fields(view.ints, level)
     m = size - 1
     x0, x1, fs, y0, y1, ft = seamless_taps(size, s, t)

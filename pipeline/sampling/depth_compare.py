@@ -43,16 +43,16 @@ def _weight(passed, weight):
 
 
 @register_jitable
-def filter_level(view, level, s, t, reference, linear):
+def filter_level(view, level, s, t, reference, linear, offset_s, offset_t):
     """The comparison at (s, t) of one level: the texel's result (1.0 or 0.0), or for LINEAR each pair of
     results along s as (m1 ? fs : 0) + (m0 ? 1 - fs : 0), then fma(ft, v1 - v0, v0) (masklerp2d); border
-    texels are compared too."""
+    texels are compared too; (offset_s, offset_t) a texel offset."""
     ints = view.ints
     function = ints[ts.COMPARE]
     offset, width, height = level_fields(ints, level)
     _, width0, height0 = level_fields(ints, 0)
-    x0, x1, fs = taps(s, width, ints[ts.WRAP_S], power_of_two(width0), linear)
-    y0, y1, ft = taps(t, height, ints[ts.WRAP_T], power_of_two(height0), linear)
+    x0, x1, fs = taps(s, width, ints[ts.WRAP_S], power_of_two(width0), linear, offset_s)
+    y0, y1, ft = taps(t, height, ints[ts.WRAP_T], power_of_two(height0), linear, offset_t)
     m00 = passes(function, reference, texel(view, offset, width, height, x0, y0, 0))
     if not linear:
         return _ONE if m00 else _ZERO

@@ -5,7 +5,8 @@ of llvmpipe's two paths computes it (lp_bld_sample_soa.c, lp_build_sample_soa_co
 A lookup is made for one target by `Lookups(<its level filters>)`: the same level, filter and path choice for
 every target, with the target's filter of one level. A lookup's `where` is the target's coordinates as its
 level filters take them: (s, t, layer) in 2D (layer 0) and in arrays, (s, t, r) in 3D, (face, s, t) on a
-cube's face, (s, t, reference) for a depth comparison. Each lookup kind has its function: lookup (an
+cube's face, (s, t, reference) for a depth comparison; then the texel offset (textureOffset; zeros without),
+two components, three in 3D, none on a cube. Each lookup kind has its function: lookup (an
 explicit lod), lookup_implicit (texture() in a fragment shader), lookup_biased and lookup_gradient."""
 from collections import namedtuple
 
@@ -23,11 +24,11 @@ _256 = np.float32(256.0)
 
 
 @register_jitable
-def integer_lookup(view, s, t):
-    """An integer texture's texel at (s, t), unconverted (integer textures filter with NEAREST only); its
-    border colour's bits outside it."""
+def integer_lookup(view, s, t, offset_s, offset_t):
+    """An integer texture's texel at (s, t) and a texel offset, unconverted (integer textures filter with
+    NEAREST only); its border colour's bits outside it."""
     ints, texels = view.ints, view.texels
-    index = float_path.nearest_texel_index(ints, ints[ts.BASE_LEVEL], s, t)
+    index = float_path.nearest_texel_index(ints, ints[ts.BASE_LEVEL], s, t, offset_s, offset_t)
     if index < 0:
         return (np.int64(ints[ts.BORDER_BITS_R]), np.int64(ints[ts.BORDER_BITS_G]), np.int64(ints[ts.BORDER_BITS_B]),
                 np.int64(ints[ts.BORDER_BITS_A]))
@@ -123,32 +124,32 @@ def lookups(eight_bit_level, float_level):
 
 @register_jitable
 def _image_8(texels, ints, level, where, linear):
-    s, t, image = where
-    return eight_bit.filter_level(texels, ints, level, image, s, t, linear)
+    s, t, image, offset_s, offset_t = where
+    return eight_bit.filter_level(texels, ints, level, image, s, t, linear, offset_s, offset_t)
 
 
 @register_jitable
 def _image_float(view, level, where, linear):
-    s, t, image = where
-    return float_path.filter_level(view, level, image, s, t, linear)
+    s, t, image, offset_s, offset_t = where
+    return float_path.filter_level(view, level, image, s, t, linear, offset_s, offset_t)
 
 
 @register_jitable
 def _volume_8(texels, ints, level, where, linear):
-    s, t, r = where
-    return eight_bit.filter_volume(texels, ints, level, s, t, r, linear)
+    s, t, r, offset_s, offset_t, offset_r = where
+    return eight_bit.filter_volume(texels, ints, level, s, t, r, linear, (offset_s, offset_t, offset_r))
 
 
 @register_jitable
 def _volume_float(view, level, where, linear):
-    s, t, r = where
-    return float_path.filter_volume(view, level, s, t, r, linear)
+    s, t, r, offset_s, offset_t, offset_r = where
+    return float_path.filter_volume(view, level, s, t, r, linear, (offset_s, offset_t, offset_r))
 
 
 @register_jitable
 def _face_8(texels, ints, level, where, linear):
     face, s, t = where                      # only NEAREST takes the 8-bit path on a seamless cube
-    return eight_bit.filter_level(texels, ints, level, face, s, t, False)
+    return eight_bit.filter_level(texels, ints, level, face, s, t, False, 0, 0)
 
 
 @register_jitable
@@ -164,8 +165,8 @@ def _compared(texels, ints, level, where, linear):
 
 @register_jitable
 def _compared_float(view, level, where, linear):
-    s, t, reference = where
-    result = depth_compare.filter_level(view, level, s, t, reference, linear)
+    s, t, reference, offset_s, offset_t = where
+    result = depth_compare.filter_level(view, level, s, t, reference, linear, offset_s, offset_t)
     return result, result, result, result
 
 

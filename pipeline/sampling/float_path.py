@@ -33,35 +33,47 @@ def _maxps(a, b):
 
 
 @register_jitable
-def nearest_index(u, size, wrap, power_of_two):
-    """lp_build_sample_wrap_nearest: (texel, outside) on one axis; `outside` only for CLAMP_TO_BORDER."""
+def nearest_index(u, size, wrap, power_of_two, offset):
+    """lp_build_sample_wrap_nearest: (texel, outside) on one axis; `outside` only for CLAMP_TO_BORDER. A texel
+    offset (textureOffset; 0 without) is in texels of this level, added where llvmpipe adds it
+    (notes/llvmpipe-texel-offsets.md section 2): to the int texel for REPEAT with a power of two and for the
+    border, in float before the truncation for CLAMP_TO_EDGE, as offset / size to u for REPEAT otherwise."""
     n = np.float32(size)
     if wrap == ts.REPEAT:
         if power_of_two:
-            return int_of_float(_floor(u * n)) & (size - 1), False
+            return int_wrap(int_of_float(_floor(u * n)) + offset) & (size - 1), False
+        if offset != 0:
+            u = u + np.float32(offset) / n
         return int_of_float(_minps(u - _floor(u), _BELOW_ONE) * n), False
     if wrap == ts.CLAMP_TO_EDGE:                             # truncated, then clamped: NaN and +inf give 0
-        return max(min(int_of_float(u * n), size - 1), 0), False
-    i = int_of_float(_floor(u * n))                          # CLAMP_TO_BORDER
+        return max(min(int_of_float(u * n + np.float32(offset)), size - 1), 0), False
+    i = int_wrap(int_of_float(_floor(u * n)) + offset)       # CLAMP_TO_BORDER
     return i, i < 0 or i >= size
 
 
 @register_jitable
-def linear_indices(u, size, wrap, power_of_two):
-    """lp_build_sample_wrap_linear: (x0, x1, weight of x1) on one axis."""
+def linear_indices(u, size, wrap, power_of_two, offset):
+    """lp_build_sample_wrap_linear: (x0, x1, weight of x1) on one axis; the offset (in texels) always a float
+    add, where llvmpipe places it for each wrap."""
     n = np.float32(size)
+    f_offset = np.float32(offset)
     if wrap == ts.REPEAT and not power_of_two:               # lp_build_coord_repeat_npot_linear
+        if offset != 0:
+            u = u + f_offset / n
         c = (u - _floor(u)) * n - _HALF
         negative = not c >= _ZERO                           # unordered: NaN too
         floor = _floor(c)
         x0 = size - 1 if negative else int_of_float(floor)
         return x0, x0 + 1 if x0 != size - 1 else 0, c - floor
     if wrap == ts.CLAMP_TO_EDGE:
-        c = _maxps(_minps(u * n, n) - _HALF, _ZERO)
+        c = _maxps(_minps(u * n + f_offset, n) - _HALF, _ZERO)
         floor = _floor(c)
         x0 = int_of_float(floor)
         return x0, min(x0 + 1, size - 1), c - floor
-    c = u * n - _HALF                                        # REPEAT (power of two) and CLAMP_TO_BORDER
+    if wrap == ts.REPEAT:                                    # a power of two
+        c = (u * n - _HALF) + f_offset
+    else:                                                    # CLAMP_TO_BORDER: the offset first
+        c = (u * n + f_offset) - _HALF
     floor = _floor(c)
     x0 = int_of_float(floor)
     x1 = int_wrap(x0 + 1)
@@ -104,12 +116,12 @@ def filter_channel(view, offset, width, height, s_taps, t_taps, linear, channel)
 
 
 @register_jitable
-def taps(u, size, wrap, power_of_two, linear):
+def taps(u, size, wrap, power_of_two, linear, offset):
     """(i0, i1, weight) of one axis; a nearest tap is (i, i, 0) with i outside the level where the border
     replaces it."""
     if linear:
-        return linear_indices(u, size, wrap, power_of_two)
-    i, outside = nearest_index(u, size, wrap, power_of_two)
+        return linear_indices(u, size, wrap, power_of_two, offset)
+    i, outside = nearest_index(u, size, wrap, power_of_two, offset)
     i = -1 if outside else i
     return i, i, _ZERO
 
@@ -128,19 +140,19 @@ def _filtered(view, offset, width, height, s_taps, t_taps, linear):
 
 
 @register_jitable
-def filter_level(view, level, image, s, t, linear):
+def filter_level(view, level, image, s, t, linear, offset_s, offset_t):
     """The four channels (float32) of image `image` (an array's layer, a cube's face; 0 in 2D) of one level,
-    filtered."""
+    filtered, with a texel offset (offset_s, offset_t)."""
     ints = view.ints
     offset, width, height = image_offset(ints, level, image)
     _, width0, height0 = level_fields(ints, 0)            # power of two: the base level's sizes decide
-    s_taps = taps(s, width, ints[ts.WRAP_S], power_of_two(width0), linear)
-    t_taps = taps(t, height, ints[ts.WRAP_T], power_of_two(height0), linear)
+    s_taps = taps(s, width, ints[ts.WRAP_S], power_of_two(width0), linear, offset_s)
+    t_taps = taps(t, height, ints[ts.WRAP_T], power_of_two(height0), linear, offset_t)
     return _filtered(view, offset, width, height, s_taps, t_taps, linear)
 
 
 @register_jitable
-def filter_volume(view, level, s, t, r, linear):
+def filter_volume(view, level, s, t, r, linear, offsets):
     """The four channels (float32) of one level of a 3D texture, filtered: x, then y on the slices, then
     fma(wr, c1 - c0, c0) between them (lp_bld_sample_soa.c:1678-1745); a slice outside a CLAMP_TO_BORDER r
     has the border colour in every tap."""
@@ -148,9 +160,9 @@ def filter_volume(view, level, s, t, r, linear):
     offset, width, height = level_fields(ints, level)
     depth = level_depth(ints, level)
     _, width0, height0 = level_fields(ints, 0)
-    s_taps = taps(s, width, ints[ts.WRAP_S], power_of_two(width0), linear)
-    t_taps = taps(t, height, ints[ts.WRAP_T], power_of_two(height0), linear)
-    z0, z1, weight = taps(r, depth, ints[ts.WRAP_R], power_of_two(level_depth(ints, 0)), linear)
+    s_taps = taps(s, width, ints[ts.WRAP_S], power_of_two(width0), linear, offsets[0])
+    t_taps = taps(t, height, ints[ts.WRAP_T], power_of_two(height0), linear, offsets[1])
+    z0, z1, weight = taps(r, depth, ints[ts.WRAP_R], power_of_two(level_depth(ints, 0)), linear, offsets[2])
     r0, g0, b0, a0 = _slice(view, offset, width, height, depth, z0, s_taps, t_taps, linear)
     if not linear:
         return r0, g0, b0, a0
@@ -166,12 +178,12 @@ def _slice(view, offset, width, height, depth, z, s_taps, t_taps, linear):
 
 
 @register_jitable
-def nearest_texel_index(ints, level, s, t):
+def nearest_texel_index(ints, level, s, t, offset_s, offset_t):
     """An integer texture's texel at (s, t) (integer textures filter with NEAREST only), or -1 for the border."""
     offset, width, height = level_fields(ints, level)
     _, width0, height0 = level_fields(ints, 0)
-    x, outside_x = nearest_index(s, width, ints[ts.WRAP_S], power_of_two(width0))
-    y, outside_y = nearest_index(t, height, ints[ts.WRAP_T], power_of_two(height0))
+    x, outside_x = nearest_index(s, width, ints[ts.WRAP_S], power_of_two(width0), offset_s)
+    y, outside_y = nearest_index(t, height, ints[ts.WRAP_T], power_of_two(height0), offset_t)
     if outside_x or outside_y:
         return -1
     return offset + (y * width + x) * 4

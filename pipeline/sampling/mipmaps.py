@@ -116,11 +116,11 @@ def _filter_unorm8(source, s, t, r, trilinear, out):
     The byte goes out as it came (u8 / 255 -> unorm8 round-trips)."""
     fp_state = flush_denormals()
     depth, source_height, source_width, components = source.shape
-    z0, z1, wr = eight_bit.linear_indices(r, depth, ts.CLAMP_TO_EDGE, False)
+    z0, z1, wr = eight_bit.linear_indices(r, depth, ts.CLAMP_TO_EDGE, False, 0)
     for y in range(out.shape[0]):
         for x in range(out.shape[1]):
-            x0, x1, ws = eight_bit.linear_indices(s[y, x], source_width, ts.CLAMP_TO_EDGE, False)
-            y0, y1, wt = eight_bit.linear_indices(t[y, x], source_height, ts.CLAMP_TO_EDGE, False)
+            x0, x1, ws = eight_bit.linear_indices(s[y, x], source_width, ts.CLAMP_TO_EDGE, False, 0)
+            y0, y1, wt = eight_bit.linear_indices(t[y, x], source_height, ts.CLAMP_TO_EDGE, False, 0)
             for c in range(components):
                 if trilinear:
                     near = _bilinear_unorm8(source, z0, x0, x1, ws, y0, y1, wt, c)
@@ -137,11 +137,11 @@ def _filter_float(source, s, t, r, trilinear, out):
     l.1678-1745, for a 3D level); denormal texels read as zero (DAZ). source as for _filter_unorm8."""
     fp_state = flush_denormals()
     depth, source_height, source_width, components = source.shape
-    z0, z1, wr = float_path.linear_indices(r, depth, ts.CLAMP_TO_EDGE, False)
+    z0, z1, wr = float_path.linear_indices(r, depth, ts.CLAMP_TO_EDGE, False, 0)
     for y in range(out.shape[0]):
         for x in range(out.shape[1]):
-            x0, x1, ws = float_path.linear_indices(s[y, x], source_width, ts.CLAMP_TO_EDGE, False)
-            y0, y1, wt = float_path.linear_indices(t[y, x], source_height, ts.CLAMP_TO_EDGE, False)
+            x0, x1, ws = float_path.linear_indices(s[y, x], source_width, ts.CLAMP_TO_EDGE, False, 0)
+            y0, y1, wt = float_path.linear_indices(t[y, x], source_height, ts.CLAMP_TO_EDGE, False, 0)
             for c in range(components):
                 if trilinear:
                     near = _bilinear_float(source, z0, x0, x1, ws, y0, y1, wt, c)

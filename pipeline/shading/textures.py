@@ -17,7 +17,7 @@ from ..sampling import cube_map, depth_compare, float_path, lod
 from ..sampling import texture_state as ts
 from ..sampling.filtering import CUBES, IMAGES, SHADOWS, VOLUMES, integer_lookup
 from ..sampling.texel_fetch import level_depth, level_size, texel_index
-from ..shading.integer import int_of_float
+from ..shading.integer import int_of_float, int_wrap
 from ..shading.llvmpipe_math import _rint
 from .types import _ONE, ivec2, ivec3, ivec4, uvec4, vec2, vec3, vec4
 
@@ -107,24 +107,51 @@ def _on_face(ints, p, explicit_lod):
     return face, s, t
 
 
-@register_jitable
-def _image_where(sampler, p):
-    return p.x, p.y, 0
+def offset_of(offset):
+    """A lookup's texel offset as ints: an ivec2's or ivec3's components, or zeros for the 0 that the lookups
+    without one pass (GLSL 3.30 section 8.7's *Offset functions; a constant expression, typecheck.py)."""
+    if isinstance(offset, int):
+        return 0, 0, 0
+    return offset.x, offset.y, offset.z if isinstance(offset, ivec3) else 0
+
+
+@overload(offset_of)
+def _offset_of_overload(offset):
+    if isinstance(offset, types.Integer):
+        return lambda offset: (0, 0, 0)
+    if offset.n == 3:
+        return lambda offset: (np.int64(offset.x), np.int64(offset.y), np.int64(offset.z))
+    return lambda offset: (np.int64(offset.x), np.int64(offset.y), np.int64(0))
 
 
 @register_jitable
-def _array_where(sampler, p):
-    return p.x, p.y, _layer(sampler.ints, p.z)
+def _image_where(sampler, p, offset):
+    offset_s, offset_t, _ = offset_of(offset)
+    return p.x, p.y, 0, offset_s, offset_t
 
 
 @register_jitable
-def _volume_where(sampler, p):
-    return p.x, p.y, p.z
+def _array_where(sampler, p, offset):
+    offset_s, offset_t, _ = offset_of(offset)          # never one for the layer
+    return p.x, p.y, _layer(sampler.ints, p.z), offset_s, offset_t
 
 
 @register_jitable
-def _shadow_where(sampler, p):
-    return p.x, p.y, depth_compare.clamped_reference(p.z)
+def _volume_where(sampler, p, offset):
+    offset_s, offset_t, offset_r = offset_of(offset)
+    return p.x, p.y, p.z, offset_s, offset_t, offset_r
+
+
+@register_jitable
+def _shadow_where(sampler, p, offset):
+    offset_s, offset_t, _ = offset_of(offset)
+    return p.x, p.y, depth_compare.clamped_reference(p.z), offset_s, offset_t
+
+
+@register_jitable
+def _integer(sampler, p, offset):
+    offset_s, offset_t, _ = offset_of(offset)
+    return _rgba(sampler, integer_lookup(sampler, p.x, p.y, offset_s, offset_t))
 
 
 # -- textureSize and texelFetch
@@ -144,8 +171,8 @@ textureSize = _by_target("textureSize", "The size of level lod (from the base le
                           "3D": _size3})
 
 
-def _fetch(sampler, p, lod, z):
-    index = texel_index(sampler.ints, p.x, p.y, z, lod)
+def _fetch(sampler, x, y, z, lod):
+    index = texel_index(sampler.ints, x, y, z, lod)
     at = max(index, 0)
     texels = sampler.texels
     if texels.dtype == np.float32:
@@ -156,10 +183,10 @@ def _fetch(sampler, p, lod, z):
 
 
 @overload(_fetch)
-def _fetch_overload(sampler, p, lod, z):
+def _fetch_overload(sampler, x, y, z, lod):
     if sampler[0].dtype == types.float32:
-        def fetch(sampler, p, lod, z):
-            index = texel_index(sampler.ints, p.x, p.y, z, lod)
+        def fetch(sampler, x, y, z, lod):
+            index = texel_index(sampler.ints, x, y, z, lod)
             at = max(index, 0)
             ints, texels = sampler.ints, sampler.texels
             return gvec4(sampler, float_path.decode(ints, texels[at]), float_path.decode(ints, texels[at + 1]),
@@ -167,8 +194,8 @@ def _fetch_overload(sampler, p, lod, z):
                          index >= 0)
         return fetch
 
-    def fetch_integer(sampler, p, lod, z):
-        index = texel_index(sampler.ints, p.x, p.y, z, lod)
+    def fetch_integer(sampler, x, y, z, lod):
+        index = texel_index(sampler.ints, x, y, z, lod)
         at = max(index, 0)
         texels = sampler.texels
         return gvec4(sampler, np.int64(texels[at]), np.int64(texels[at + 1]), np.int64(texels[at + 2]),
@@ -176,60 +203,83 @@ def _fetch_overload(sampler, p, lod, z):
     return fetch_integer
 
 
-def _fetch2(sampler, p, lod):
-    return _fetch(sampler, p, lod, 0)
+def _fetch2(sampler, p, lod, offset):
+    """The offset added with int32 wrap-around before the bounds test (lp_build_fetch_texel)."""
+    offset_x, offset_y, _ = offset_of(offset)
+    return _fetch(sampler, int_wrap(p.x + offset_x), int_wrap(p.y + offset_y), 0, lod)
 
 
-def _fetch3(sampler, p, lod):
-    return _fetch(sampler, p, lod, p.z)
+def _fetch_layer(sampler, p, lod, offset):
+    offset_x, offset_y, _ = offset_of(offset)
+    return _fetch(sampler, int_wrap(p.x + offset_x), int_wrap(p.y + offset_y), p.z, lod)
 
 
-texelFetch = _by_target("texelFetch", "Texel p of level lod, unfiltered; zeros outside the level (llvmpipe's "
-                        "bounds check), and outside an array's layers.",
-                        {"2D": _fetch2, "2D integer": _fetch2, "array": _fetch3, "3D": _fetch3})
+def _fetch3(sampler, p, lod, offset):
+    offset_x, offset_y, offset_z = offset_of(offset)
+    return _fetch(sampler, int_wrap(p.x + offset_x), int_wrap(p.y + offset_y), int_wrap(p.z + offset_z), lod)
+
+
+texelFetchOffset = _by_target("texelFetchOffset", "Texel p + offset of level lod, unfiltered; zeros outside the "
+                              "level (llvmpipe's bounds check), and outside an array's layers (which take no "
+                              "offset).", {"2D": _fetch2, "2D integer": _fetch2, "array": _fetch_layer,
+                                           "3D": _fetch3})
+
+
+def texelFetch(sampler, p, lod):
+    """Texel p of level lod, unfiltered; zeros outside the level, and outside an array's layers."""
+    return texelFetchOffset(sampler, p, lod, 0)
 
 
 # -- lookups with an explicit level of detail: textureLod, and texture() in a vertex shader (lod 0)
-def _image_lod(sampler, p, lod):
-    return _rgba(sampler, image_lookup(sampler, _image_where(sampler, p), lod, True))
+def _image_lod(sampler, p, lod, offset):
+    return _rgba(sampler, image_lookup(sampler, _image_where(sampler, p, offset), lod, True))
 
 
-def _integer_lod(sampler, p, lod):
-    return _rgba(sampler, integer_lookup(sampler, p.x, p.y))
+def _integer_lod(sampler, p, lod, offset):
+    return _integer(sampler, p, offset)
 
 
-def _array_lod(sampler, p, lod):
-    return _rgba(sampler, image_lookup(sampler, _array_where(sampler, p), lod, True))
+def _array_lod(sampler, p, lod, offset):
+    return _rgba(sampler, image_lookup(sampler, _array_where(sampler, p, offset), lod, True))
 
 
-def _volume_lod(sampler, p, lod):
-    return _rgba(sampler, volume_lookup(sampler, _volume_where(sampler, p), lod, True))
+def _volume_lod(sampler, p, lod, offset):
+    return _rgba(sampler, volume_lookup(sampler, _volume_where(sampler, p, offset), lod, True))
 
 
-def _cube_lod(sampler, p, lod):
+def _cube_lod(sampler, p, lod, offset):
     return _rgba(sampler, cube_lookup(sampler, _on_face(sampler.ints, p, True), lod, True))
 
 
-def _shadow_lod(sampler, p, lod):
-    return shadow_lookup(sampler, _shadow_where(sampler, p), lod, True)[0]
+def _shadow_lod(sampler, p, lod, offset):
+    return shadow_lookup(sampler, _shadow_where(sampler, p, offset), lod, True)[0]
 
 
-_EXPLICIT = {"2D": _image_lod, "2D integer": _integer_lod, "array": _array_lod, "3D": _volume_lod,
-             "cube": _cube_lod, "shadow": _shadow_lod}
-textureLod = _by_target("textureLod", "The texture filtered at p with level of detail lod; a shadow sampler's "
-                        "comparison there.", _EXPLICIT)
+textureLodOffset = _by_target("textureLodOffset", "The texture filtered at p with level of detail lod and a texel "
+                              "offset (in texels of each level read); a shadow sampler's comparison there.",
+                              {"2D": _image_lod, "2D integer": _integer_lod, "array": _array_lod,
+                               "3D": _volume_lod, "cube": _cube_lod, "shadow": _shadow_lod})
 
 
-def _vertex_texture(sampler, p):
-    return textureLod(sampler, p, _ZERO)
+def textureLod(sampler, p, lod):
+    """The texture filtered at p with level of detail lod; a shadow sampler's comparison there."""
+    return textureLodOffset(sampler, p, lod, 0)
 
 
-texture = _by_target("texture", "The texture filtered at p (a shadow sampler: p.z compared with it). In a vertex "
-                     "shader the level of detail is 0 (GLSL 3.30 section 8.7); compiler/quads.py rewrites it in a "
-                     "fragment shader.", {target: _vertex_texture for target in _EXPLICIT})
+def textureOffset(sampler, p, offset):
+    """texture() with a texel offset. In a vertex shader the level of detail is 0 (GLSL 3.30 section 8.7);
+    compiler/quads.py rewrites it in a fragment shader."""
+    return textureLodOffset(sampler, p, _ZERO, offset)
 
 
-# -- textureProj: nir_lower_tex's projector, 1 / q then a multiply, on every coordinate but the last
+def texture(sampler, p):
+    """The texture filtered at p (a shadow sampler: p's last coordinate compared with it). In a vertex shader
+    the level of detail is 0 (GLSL 3.30 section 8.7); compiler/quads.py rewrites it in a fragment shader."""
+    return textureLodOffset(sampler, p, _ZERO, 0)
+
+
+# -- textureProj: nir_lower_tex's projector, 1 / q then a multiply, on every coordinate but the last; an
+# offset is not projected
 @register_jitable
 def _project2(s, t, q):
     inverse = _ONE / q
@@ -271,6 +321,21 @@ def textureProj(sampler, p):
     return texture(sampler, projected(sampler, p))
 
 
+def textureProjOffset(sampler, p, offset):
+    """textureOffset() at p divided by its last component."""
+    return textureOffset(sampler, projected(sampler, p), offset)
+
+
+def textureProjLod(sampler, p, lod):
+    """textureLod() at p divided by its last component."""
+    return textureLod(sampler, projected(sampler, p), lod)
+
+
+def textureProjLodOffset(sampler, p, lod, offset):
+    """textureLodOffset() at p divided by its last component."""
+    return textureLodOffset(sampler, projected(sampler, p), lod, offset)
+
+
 # -- lookups whose level of detail comes from derivatives: a fragment shader's quads, textureGrad
 @register_jitable
 def _same(rho2):
@@ -309,23 +374,23 @@ quad_rho2 = _by_target("quad_rho2", "The squared scale factors of a texture() in
                         "3D": _volume_rho2, "cube": _cube_rho2})
 
 
-def _image_quad(sampler, p, rho2):
-    return _rgba(sampler, image_implicit(sampler, _image_where(sampler, p), rho2))
+def _image_quad(sampler, p, rho2, offset):
+    return _rgba(sampler, image_implicit(sampler, _image_where(sampler, p, offset), rho2))
 
 
-def _integer_quad(sampler, p, rho2):
-    return _rgba(sampler, integer_lookup(sampler, p.x, p.y))
+def _integer_quad(sampler, p, rho2, offset):
+    return _integer(sampler, p, offset)
 
 
-def _array_quad(sampler, p, rho2):
-    return _rgba(sampler, image_implicit(sampler, _array_where(sampler, p), rho2))
+def _array_quad(sampler, p, rho2, offset):
+    return _rgba(sampler, image_implicit(sampler, _array_where(sampler, p, offset), rho2))
 
 
-def _volume_quad(sampler, p, rho2):
-    return _rgba(sampler, volume_implicit(sampler, _volume_where(sampler, p), rho2))
+def _volume_quad(sampler, p, rho2, offset):
+    return _rgba(sampler, volume_implicit(sampler, _volume_where(sampler, p, offset), rho2))
 
 
-def _cube_quad(sampler, p, rho2):
+def _cube_quad(sampler, p, rho2, offset):
     """A lod per pixel with a mip filter (lp_bld_sample_soa.c:3524-3540), else per quad."""
     where = _on_face(sampler.ints, p, False)
     if sampler.ints[ts.MIP_FILTER] != ts.MIP_NONE:
@@ -333,79 +398,95 @@ def _cube_quad(sampler, p, rho2):
     return _rgba(sampler, cube_implicit(sampler, where, rho2))
 
 
-def _shadow_quad(sampler, p, rho2):
-    return shadow_implicit(sampler, _shadow_where(sampler, p), rho2)[0]
+def _shadow_quad(sampler, p, rho2, offset):
+    return shadow_implicit(sampler, _shadow_where(sampler, p, offset), rho2)[0]
 
 
-quad_texture = _by_target("quad_texture", "texture() in a fragment shader, in one lane of its quad, with the "
-                          "lane's rho2 from quad_rho2 (sampling.filtering's lookup_implicit).",
+quad_texture = _by_target("quad_texture", "texture() or textureOffset() in a fragment shader, in one lane of its "
+                          "quad, with the lane's rho2 from quad_rho2 (sampling.filtering's lookup_implicit).",
                           {"2D": _image_quad, "2D integer": _integer_quad, "array": _array_quad,
                            "3D": _volume_quad, "cube": _cube_quad, "shadow": _shadow_quad})
 
 
-def _image_biased(sampler, p, rho2, bias):
-    return _rgba(sampler, image_biased(sampler, _image_where(sampler, p), rho2, bias))
+def _image_biased(sampler, p, rho2, bias, offset):
+    return _rgba(sampler, image_biased(sampler, _image_where(sampler, p, offset), rho2, bias))
 
 
-def _integer_biased(sampler, p, rho2, bias):
-    return _rgba(sampler, integer_lookup(sampler, p.x, p.y))
+def _integer_biased(sampler, p, rho2, bias, offset):
+    return _integer(sampler, p, offset)
 
 
-def _array_biased(sampler, p, rho2, bias):
-    return _rgba(sampler, image_biased(sampler, _array_where(sampler, p), rho2, bias))
+def _array_biased(sampler, p, rho2, bias, offset):
+    return _rgba(sampler, image_biased(sampler, _array_where(sampler, p, offset), rho2, bias))
 
 
-def _volume_biased(sampler, p, rho2, bias):
-    return _rgba(sampler, volume_biased(sampler, _volume_where(sampler, p), rho2, bias))
+def _volume_biased(sampler, p, rho2, bias, offset):
+    return _rgba(sampler, volume_biased(sampler, _volume_where(sampler, p, offset), rho2, bias))
 
 
-def _cube_biased(sampler, p, rho2, bias):
+def _cube_biased(sampler, p, rho2, bias, offset):
     return _rgba(sampler, cube_biased(sampler, _on_face(sampler.ints, p, False), rho2, bias))
 
 
-def _shadow_biased(sampler, p, rho2, bias):
-    return shadow_biased(sampler, _shadow_where(sampler, p), rho2, bias)[0]
+def _shadow_biased(sampler, p, rho2, bias, offset):
+    return shadow_biased(sampler, _shadow_where(sampler, p, offset), rho2, bias)[0]
 
 
-quad_texture_biased = _by_target("quad_texture_biased", "texture(s, p, bias) in a fragment shader: its lane's "
-                                 "rho2, then a level of detail per pixel (sampling.filtering's lookup_biased).",
+quad_texture_biased = _by_target("quad_texture_biased", "texture(s, p, bias) in a fragment shader (and "
+                                 "textureOffset's): its lane's rho2, then a level of detail per pixel "
+                                 "(sampling.filtering's lookup_biased).",
                                  {"2D": _image_biased, "2D integer": _integer_biased, "array": _array_biased,
                                   "3D": _volume_biased, "cube": _cube_biased, "shadow": _shadow_biased})
 
 
-def _image_grad(sampler, p, dPdx, dPdy):
+def _image_grad(sampler, p, dPdx, dPdy, offset):
     rho2 = lod.gradient_rho2(sampler.ints, dPdx.x, dPdx.y, dPdy.x, dPdy.y)
-    return _rgba(sampler, image_gradient(sampler, _image_where(sampler, p), rho2))
+    return _rgba(sampler, image_gradient(sampler, _image_where(sampler, p, offset), rho2))
 
 
-def _integer_grad(sampler, p, dPdx, dPdy):
-    return _rgba(sampler, integer_lookup(sampler, p.x, p.y))
+def _integer_grad(sampler, p, dPdx, dPdy, offset):
+    return _integer(sampler, p, offset)
 
 
-def _array_grad(sampler, p, dPdx, dPdy):
+def _array_grad(sampler, p, dPdx, dPdy, offset):
     rho2 = lod.gradient_rho2(sampler.ints, dPdx.x, dPdx.y, dPdy.x, dPdy.y)
-    return _rgba(sampler, image_gradient(sampler, _array_where(sampler, p), rho2))
+    return _rgba(sampler, image_gradient(sampler, _array_where(sampler, p, offset), rho2))
 
 
-def _volume_grad(sampler, p, dPdx, dPdy):
+def _volume_grad(sampler, p, dPdx, dPdy, offset):
     rho2 = lod.volume_gradient_rho2(sampler.ints, (dPdx.x, dPdx.y, dPdx.z), (dPdy.x, dPdy.y, dPdy.z))
-    return _rgba(sampler, volume_gradient(sampler, _volume_where(sampler, p), rho2))
+    return _rgba(sampler, volume_gradient(sampler, _volume_where(sampler, p, offset), rho2))
 
 
-def _cube_grad(sampler, p, dPdx, dPdy):
+def _cube_grad(sampler, p, dPdx, dPdy, offset):
     rho2 = cube_map.rho2(sampler.ints, p.x, p.y, p.z, (dPdx.x, dPdx.y, dPdx.z), (dPdy.x, dPdy.y, dPdy.z))
     return _rgba(sampler, cube_gradient(sampler, _on_face(sampler.ints, p, False), rho2))
 
 
-def _shadow_grad(sampler, p, dPdx, dPdy):
+def _shadow_grad(sampler, p, dPdx, dPdy, offset):
     rho2 = lod.gradient_rho2(sampler.ints, dPdx.x, dPdx.y, dPdy.x, dPdy.y)
-    return shadow_gradient(sampler, _shadow_where(sampler, p), rho2)[0]
+    return shadow_gradient(sampler, _shadow_where(sampler, p, offset), rho2)[0]
 
 
-textureGrad = _by_target("textureGrad", "The texture filtered at p with the level of detail of the derivatives "
-                         "dPdx and dPdy (per pixel).",
-                         {"2D": _image_grad, "2D integer": _integer_grad, "array": _array_grad, "3D": _volume_grad,
-                          "cube": _cube_grad, "shadow": _shadow_grad})
+textureGradOffset = _by_target("textureGradOffset", "The texture filtered at p with the level of detail of the "
+                               "derivatives dPdx and dPdy (per pixel), and a texel offset.",
+                               {"2D": _image_grad, "2D integer": _integer_grad, "array": _array_grad,
+                                "3D": _volume_grad, "cube": _cube_grad, "shadow": _shadow_grad})
+
+
+def textureGrad(sampler, p, dPdx, dPdy):
+    """The texture filtered at p with the level of detail of the derivatives dPdx and dPdy (per pixel)."""
+    return textureGradOffset(sampler, p, dPdx, dPdy, 0)
+
+
+def textureProjGrad(sampler, p, dPdx, dPdy):
+    """textureGrad() at p divided by its last component (the derivatives as given)."""
+    return textureGrad(sampler, projected(sampler, p), dPdx, dPdy)
+
+
+def textureProjGradOffset(sampler, p, dPdx, dPdy, offset):
+    """textureGradOffset() at p divided by its last component."""
+    return textureGradOffset(sampler, projected(sampler, p), dPdx, dPdy, offset)
 
 
 def _register(*functions):
@@ -413,8 +494,11 @@ def _register(*functions):
         register_jitable(function)
 
 
-_register(_size2, _size3, _fetch2, _fetch3, *_EXPLICIT.values(), _vertex_texture, _projected_image, _projected_volume,
-          _image_rho2, _volume_rho2, _cube_rho2, _image_quad, _integer_quad, _array_quad, _volume_quad, _cube_quad,
-          _shadow_quad, _image_biased, _integer_biased, _array_biased, _volume_biased, _cube_biased,
-          _shadow_biased, _image_grad, _integer_grad, _array_grad, _volume_grad, _cube_grad, _shadow_grad)
-register_jitable(textureProj)
+# the implementations, for Numba's calls of them; the public functions composed of others, for the shaders'
+_register(_size2, _size3, _fetch2, _fetch_layer, _fetch3, _image_lod, _integer_lod, _array_lod, _volume_lod,
+          _cube_lod, _shadow_lod, _projected_image, _projected_volume, _image_rho2, _volume_rho2, _cube_rho2,
+          _image_quad, _integer_quad, _array_quad, _volume_quad, _cube_quad, _shadow_quad, _image_biased,
+          _integer_biased, _array_biased, _volume_biased, _cube_biased, _shadow_biased, _image_grad, _integer_grad,
+          _array_grad, _volume_grad, _cube_grad, _shadow_grad,
+          texelFetch, textureLod, textureOffset, texture, textureProj, textureProjOffset, textureProjLod,
+          textureProjLodOffset, textureGrad, textureProjGrad, textureProjGradOffset)

@@ -154,6 +154,18 @@ def vertex_takes_derivative(in_pos: vec3) -> {"v_color": vec3}:
     return vec4(in_pos, 1.0), vec3(dFdx(in_pos.x))  # line 154
 
 
+def fragment_offset_from_a_uniform(v_color: vec3, *, tex: sampler2D, shift: ivec2) -> vec4:
+    return textureOffset(tex, v_color.xy, shift)  # line 158
+
+
+def vertex_biased_offset_lookup(in_pos: vec3, *, tex: sampler2D) -> {"v_color": vec3}:
+    return vec4(in_pos, 1.0), textureOffset(tex, in_pos.xy, ivec2(1, 1), 0.5).rgb  # line 162
+
+
+def fragment_offset_on_a_cube(v_color: vec3, *, sky: samplerCube) -> vec4:
+    return textureLodOffset(sky, v_color, 0.0, ivec2(1, 1))  # line 166
+
+
 MISTAKES = {
     "vertex_returns_too_few": (15, "returns 2 values, but its annotation makes it return 3: gl_Position, v_color, v_uv"),
     "vertex_returns_too_many": (19, "returns 3 values, but its annotation makes it return 2: gl_Position, v_color"),
@@ -186,4 +198,7 @@ MISTAKES = {
     "fragment_assigns_sampler": (149, "tex is a sampler2D: a sampler is a uniform, passed to the texture functions and "
                                       "helpers, never assigned"),
     "vertex_takes_derivative": (154, "dFdx\\(\\) is for fragment shaders"),
+    "fragment_offset_from_a_uniform": (158, "textureOffset\\(\\): the offset must be a constant expression"),
+    "vertex_biased_offset_lookup": (162, "textureOffset\\(\\) with a bias is for fragment shaders"),
+    "fragment_offset_on_a_cube": (166, "textureLodOffset\\(samplerCube, vec3, float, ivec2\\): no such built-in"),
 }
