@@ -172,15 +172,15 @@ def _emulated(view, data, grads, kind, out):
         for x in range(data.shape[1]):
             s, t, z = data[y, x, 0], data[y, x, 1], data[y, x, 2]
             if kind == 0:
-                channels = lookup(view, (s, t, 0), z, True)
+                channels = lookup(view, (s, t, 0, 0, 0), z, True)
             elif kind == 3:
-                channels = lookup_gradient(view, (s, t, 0), gradient_rho2(view.ints, grads[y, x, 0], grads[y, x, 1],
+                channels = lookup_gradient(view, (s, t, 0, 0, 0), gradient_rho2(view.ints, grads[y, x, 0], grads[y, x, 1],
                                                                          grads[y, x, 2], grads[y, x, 3]))
             else:
                 left, bottom = x - x % 2, y - y % 2
                 rho2 = quad_rho2(view.ints, data[bottom, left, 0], data[bottom, left, 1], data[bottom, left + 1, 0],
                                  data[bottom, left + 1, 1], data[bottom + 1, left, 0], data[bottom + 1, left, 1])
-                channels = lookup_implicit(view, (s, t, 0), rho2) if kind == 1 else lookup_biased(view, (s, t, 0), rho2, z)
+                channels = lookup_implicit(view, (s, t, 0, 0, 0), rho2) if kind == 1 else lookup_biased(view, (s, t, 0, 0, 0), rho2, z)
             for channel in range(4):
                 out[y, x, channel] = channels[channel]
 
