@@ -134,8 +134,14 @@ class Program:
             return self._uniform_arrays
         stages = [list(arrays) for arrays in self._uniform_arrays]
         builtins = self._kernels[fragment_loop.DRAW].builtins
+        fbo = self.ctx.fbo
+        attached = tuple(fbo.color_attachments) + (fbo.depth_attachment,) if fbo is not None else ()
         for stage, i, variable in self._sampler_uniforms:
             unit = int(self._uniform_storage[variable.name][0])
+            if any(a is not None and a is self.ctx._textures.get(unit) for a in attached):
+                raise Error(f"render: uniform {variable.name!r} reads the texture on unit {unit}, which the "
+                            "framebuffer being drawn has as an attachment: a feedback loop, whose result GL "
+                            "leaves undefined (GL 3.3 section 4.4.3)")
             view, state = self._bindings.view(self.ctx, unit, variable.type, variable.name)
             _refuse_what_is_not_emulated(variable.name, unit, state, view, stage, builtins)
             stages[stage][i] = view

@@ -88,3 +88,19 @@ def test_an_incomplete_texture_of_each_target_reads_the_fallback_texel(fragment,
 
     emulated, expected = on_both(draw)
     assert emulated == expected == ([200, 200, 200, 200], [0, 0, 0, 255])
+
+
+def test_sampling_a_texture_the_framebuffer_draws_into_is_refused():
+    ctx = pipeline.create_context()
+    target = ctx.texture((2, 2), 4)
+    fbo = ctx.framebuffer(color_attachments=[target])
+    fbo.use()
+    program = ctx.program(vertex_shader=vertex, fragment_shader=plain)
+    program["tex"].value = 3
+    target.use(3)
+    vao = ctx.vertex_array(program, [(ctx.buffer(FULL_SCREEN.tobytes()), "2f", "in_pos")])
+    with pytest.raises(pipeline.Error, match="uniform 'tex' reads the texture on unit 3, which the framebuffer "
+                                             "being drawn has as an attachment: a feedback loop"):
+        vao.render()
+    ctx.simple_framebuffer((2, 2)).use()
+    vao.render()                                   # drawn elsewhere, the texture is read as any other
