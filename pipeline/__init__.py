@@ -13,10 +13,13 @@ from .compiler.errors import ShaderCompileError
 # one Python source for both pipelines: its GLSL translation
 from .compiler.glsl_writer import glsl_source
 # moderngl's constants
-from .api.constants import (BLEND, CULL_FACE, DEPTH_TEST, LINE_LOOP, LINE_STRIP, LINEAR, LINEAR_MIPMAP_LINEAR,
-                            LINEAR_MIPMAP_NEAREST, LINES, NEAREST, NEAREST_MIPMAP_LINEAR, NEAREST_MIPMAP_NEAREST,
-                            NOTHING, POINTS, PROGRAM_POINT_SIZE, RASTERIZER_DISCARD, TRIANGLE_FAN, TRIANGLE_STRIP,
-                            TRIANGLES)
+from .api.constants import (ADDITIVE_BLENDING, BLEND, CULL_FACE, DEFAULT_BLENDING, DEPTH_TEST, DST_ALPHA, DST_COLOR,
+                            FIRST_VERTEX_CONVENTION, FUNC_ADD, FUNC_REVERSE_SUBTRACT, FUNC_SUBTRACT,
+                            LAST_VERTEX_CONVENTION, LINE_LOOP, LINE_STRIP, LINEAR, LINEAR_MIPMAP_LINEAR,
+                            LINEAR_MIPMAP_NEAREST, LINES, MAX, MIN, NEAREST, NEAREST_MIPMAP_LINEAR,
+                            NEAREST_MIPMAP_NEAREST, NOTHING, ONE, ONE_MINUS_DST_ALPHA, ONE_MINUS_DST_COLOR,
+                            ONE_MINUS_SRC_ALPHA, ONE_MINUS_SRC_COLOR, POINTS, PREMULTIPLIED_ALPHA, PROGRAM_POINT_SIZE,
+                            RASTERIZER_DISCARD, SRC_ALPHA, SRC_COLOR, TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES, ZERO)
 # how many threads the stage loops use
 from .kernels.jit import threads
 

@@ -2,13 +2,13 @@
 import numpy as np
 
 from ..draw import draw_triangles, draw_triangles_timed
-from ..fragment import depth_test, output_merge
+from ..fragment import blending, depth_test, output_merge
 from ..geometry import culling
 from ..geometry.vertex_fetch import DrawError
 from ..state import PipelineState
 from . import constants
 from .buffer import Buffer
-from .constants import CULL_FACE, DEPTH_TEST, MAX_TEXTURE_UNITS, NOTHING, RASTERIZER_DISCARD
+from .constants import BLEND, CULL_FACE, DEPTH_TEST, MAX_TEXTURE_UNITS, NOTHING, RASTERIZER_DISCARD
 from .depth_texture import DepthTexture
 from .depth_texture_cube import DepthTextureCube
 from .errors import Error
@@ -16,6 +16,7 @@ from .framebuffer import Framebuffer
 from .program import Program
 from .renderbuffer import Renderbuffer
 from .sampler import Sampler
+from .strict import StrictAttributes, not_drawn_yet
 from .texture import Texture
 from .texture_3d import Texture3D
 from .texture_array import TextureArray
@@ -26,8 +27,18 @@ _CULL_FACES = {"back": culling.CULL_BACK, "front": culling.CULL_FRONT,
                "front_and_back": culling.CULL_FRONT_AND_BACK}
 
 
-class Context:
+class Context(StrictAttributes):
     """The emulator's context (pipeline.create_context())."""
+
+    # moderngl's plain settings: point_size acts on points only, line_width on lines, multisample on
+    # multisampled buffers, which the emulator refuses; the others
+    _PUBLIC = ("debug", "stage_times", "fbo", "cull_face", "front_face", "info", "version_code", "extra",
+               "point_size", "line_width", "multisample", "patch_vertices", "gc_mode", "includes")
+    wireframe = not_drawn_yet("ctx", "wireframe", False, "wireframe drawing")
+    polygon_offset = not_drawn_yet("ctx", "polygon_offset", (0.0, 0.0), "polygon offset")
+    depth_clamp_range = not_drawn_yet("ctx", "depth_clamp_range", None, "depth clamping")
+    provoking_vertex = not_drawn_yet("ctx", "provoking_vertex", constants.LAST_VERTEX_CONVENTION,
+                                     "the first-vertex convention for flat varyings")
 
     def __init__(self, debug=False, stage_timing=False):
         self.debug = debug
@@ -43,16 +54,21 @@ class Context:
         self.version_code = 330
         self._textures = {}     # texture unit -> the Texture bound to it (texture.use)
         self._samplers = {}     # texture unit -> the Sampler bound to it (sampler.use), overriding its state
+        self.extra = None
+        self._blend_func = (constants.ONE, constants.ZERO) * 2          # GL's initial state
+        self._blend_equation = (constants.FUNC_ADD,) * 2
+        self.point_size, self.line_width, self.multisample, self.patch_vertices = 1.0, 1.0, True, 3
+        self.gc_mode, self.includes = None, {}
 
     # -- state
     def enable(self, flags):
-        self._flags |= flags
+        self._flags |= _drawn_flags(flags, "enable")
 
     def disable(self, flags):
         self._flags &= ~flags
 
     def enable_only(self, flags):
-        self._flags = flags
+        self._flags = _drawn_flags(flags, "enable_only")
 
     @property
     def depth_func(self):
@@ -63,6 +79,42 @@ class Context:
         if value not in depth_test.FUNCTIONS:
             raise Error(f"depth_func must be one of {', '.join(depth_test.FUNCTIONS)}, not {value!r}")
         self._depth_func = value
+
+    @property
+    def blend_func(self):
+        """(source RGB, destination RGB, source alpha, destination alpha) factors; set with two or four."""
+        return self._blend_func
+
+    @blend_func.setter
+    def blend_func(self, value):
+        factors = tuple(int(v) for v in value)
+        if len(factors) not in (2, 4) or any(f not in blending.FACTORS for f in factors):
+            raise Error(f"ctx.blend_func: give 2 or 4 of GL's blend factors ({', '.join(blending.FACTORS.values())}), "
+                        f"not {value!r}")
+        self._blend_func = factors * 2 if len(factors) == 2 else factors
+
+    @property
+    def blend_equation(self):
+        """(RGB, alpha) equations; set with one or two."""
+        return self._blend_equation
+
+    @blend_equation.setter
+    def blend_equation(self, value):
+        equations = tuple(int(v) for v in value) if isinstance(value, (tuple, list)) else (int(value),)
+        if len(equations) not in (1, 2) or any(e not in blending.EQUATIONS for e in equations):
+            raise Error(f"ctx.blend_equation: give 1 or 2 of {', '.join(blending.EQUATIONS.values())}, not {value!r}")
+        self._blend_equation = equations * 2 if len(equations) == 1 else equations
+
+    @property
+    def scissor(self):
+        """The bound framebuffer's scissor, as moderngl's ctx.scissor."""
+        return self.fbo.scissor if self.fbo is not None else None
+
+    @scissor.setter
+    def scissor(self, value):
+        if self.fbo is None:
+            raise Error("scissor: no framebuffer is bound (call fbo.use())")
+        self.fbo.scissor = value
 
     @property
     def viewport(self):
@@ -200,7 +252,9 @@ class Context:
             depth_function=depth_test.FUNCTIONS[self._depth_func],
             depth_write=bool(fbo.depth_mask),
             color_write_mask=output_merge.write_mask(self._active_color_mask) if fbo.color_attachments else
-            np.uint32(0))
+            np.uint32(0),
+            blending=bool(self._flags & BLEND) and bool(fbo.color_attachments),
+            blend_state=blending.blend_state(self._blend_func, self._blend_equation))
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
         # a depth-only framebuffer (a shadow map's): a colour buffer that the zero mask leaves unwritten
         color = fbo.color_attachments[0].packed if fbo.color_attachments else \
@@ -219,6 +273,16 @@ class Context:
             fbo._written()
 
 
+def _drawn_flags(flags, what):
+    """The flags, if the emulator draws what each one enables (PROGRAM_POINT_SIZE acts on points only, which
+    the emulator refuses)."""
+    flags = int(flags)
+    unknown = flags & ~(BLEND | DEPTH_TEST | CULL_FACE | RASTERIZER_DISCARD | constants.PROGRAM_POINT_SIZE)
+    if unknown:
+        raise Error(f"ctx.{what}: unknown flag bits {unknown:#x} (moderngl's flags: {', '.join(constants.FLAGS)})")
+    return flags
+
+
 def create_context(debug=False, stage_timing=False):
     """A new emulator context. debug=True runs shaders and stage loops as plain Python (slow, steppable);
     stage_timing=True compiles the stage-timing variants of the loops and sums each stage's time in
@@ -233,5 +297,5 @@ def check_unit(unit, what):
 
 
 # moderngl 5.9+ has the constants on the context too: ctx.TRIANGLES, ctx.DEPTH_TEST, ctx.LINEAR
-for _name in constants.FLAGS + constants.MODES + constants.FILTERS:
+for _name in constants.FLAGS + constants.MODES + constants.FILTERS + constants.BLENDING:
     setattr(Context, _name, getattr(constants, _name))

@@ -5,10 +5,14 @@ from ..fragment import output_merge, pixel_formats
 from .depth_texture import DepthTexture
 from .errors import Error
 from .renderbuffer import Renderbuffer
+from .strict import StrictAttributes
 from .texture import Texture
 
 
-class Framebuffer:
+class Framebuffer(StrictAttributes):
+    _PUBLIC = ("ctx", "color_attachments", "depth_attachment", "size", "width", "height", "viewport", "color_mask",
+               "depth_mask", "extra")
+
     def __init__(self, ctx, color_attachments=(), depth_attachment=None):
         if isinstance(color_attachments, (Renderbuffer, Texture)):
             color_attachments = (color_attachments,)
@@ -36,9 +40,20 @@ class Framebuffer:
         self.size = sizes.pop()
         self.width, self.height = self.size
         self.viewport = (0, 0, self.width, self.height)
-        self.scissor = None
+        self.extra = None
         self.color_mask = (True, True, True, True)
         self.depth_mask = True
+
+    @property
+    def scissor(self):
+        """moderngl's: the whole framebuffer until set (the scissor test then passes everywhere)."""
+        return (0, 0, self.width, self.height)
+
+    @scissor.setter
+    def scissor(self, value):
+        if value is not None and tuple(value) != (0, 0, self.width, self.height):
+            raise Error(f"framebuffer.scissor = {value!r}: the scissor test is not supported by the emulator yet "
+                        f"(only None or the whole framebuffer, {(0, 0, self.width, self.height)})")
 
     def use(self):
         self.ctx.fbo = self

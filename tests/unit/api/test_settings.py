@@ -1,0 +1,51 @@
+"""No moderngl setting is accepted and ignored: the ones the emulator does not draw yet take only their
+default (anything else raises an Error naming the setting), blend factors and equations are GL's, and an
+attribute moderngl's objects do not have is a typo (AttributeError)."""
+import pytest
+
+import pipeline
+from pipeline.api import constants
+
+
+@pytest.fixture
+def ctx():
+    ctx = pipeline.create_context()
+    ctx.simple_framebuffer((4, 4)).use()
+    return ctx
+
+
+@pytest.mark.parametrize("name, value", [("wireframe", True), ("polygon_offset", (1.0, 1.0)),
+                                         ("depth_clamp_range", (0.0, 1.0)),
+                                         ("provoking_vertex", constants.FIRST_VERTEX_CONVENTION),
+                                         ("scissor", (0, 0, 2, 2))])
+def test_a_setting_not_drawn_yet_takes_its_default_and_refuses_the_rest(ctx, name, value):
+    default = getattr(ctx, name)
+    setattr(ctx, name, default)
+    with pytest.raises(pipeline.Error, match=f"{name} = .*not supported by the emulator yet"):
+        setattr(ctx, name, value)
+    assert getattr(ctx, name) == default
+
+
+def test_blend_state_takes_gl_factors_and_equations_and_unknown_flags_are_refused(ctx):
+    ctx.blend_func = constants.SRC_ALPHA, constants.ONE_MINUS_SRC_ALPHA
+    assert ctx.blend_func == (constants.SRC_ALPHA, constants.ONE_MINUS_SRC_ALPHA) * 2
+    ctx.blend_equation = constants.FUNC_ADD, constants.MAX
+    assert ctx.blend_equation == (constants.FUNC_ADD, constants.MAX)
+    with pytest.raises(pipeline.Error, match="ctx.blend_func: give 2 or 4 of GL's blend factors"):
+        ctx.blend_func = constants.SRC_ALPHA, 12345
+    with pytest.raises(pipeline.Error, match="ctx.blend_func: give 2 or 4"):
+        ctx.blend_func = (constants.ONE,) * 3
+    with pytest.raises(pipeline.Error, match="ctx.blend_equation: give 1 or 2 of FUNC_ADD"):
+        ctx.blend_equation = constants.ONE
+    with pytest.raises(pipeline.Error, match="unknown flag bits 0x40"):
+        ctx.enable(64)
+    ctx.enable(constants.BLEND | constants.DEPTH_TEST | constants.PROGRAM_POINT_SIZE)
+
+
+def test_a_misspelled_attribute_raises(ctx):
+    with pytest.raises(AttributeError, match="'Context' object has no attribute 'wirefame'"):
+        ctx.wirefame = True
+    with pytest.raises(AttributeError, match="'Framebuffer' object has no attribute 'viewpor'"):
+        ctx.fbo.viewpor = (0, 0, 1, 1)
+    ctx.extra = {"mine": 1}
+    ctx.fbo.extra = "also mine"
