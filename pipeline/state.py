@@ -1,7 +1,8 @@
 """The fixed-function state of a draw, in one place. SwiftShader's rule (PixelProcessor::State): a field
 whose value needs different kernel code is part of the compiled kernel's key, and is marked so here; every
 other field is a run-time argument of the stage loops (kernels.interface passes them from this object).
-Today every field is a run-time argument; blending, pixel formats and MSAA will add key fields."""
+Today every field is a run-time argument (blending too: its factors are data); pixel formats and MSAA will
+add key fields."""
 from dataclasses import dataclass, field, fields
 
 import numpy as np
@@ -26,6 +27,8 @@ class PipelineState:
     depth_function: int = run_time()        # fragment.depth_test codes (GL's bit patterns)
     depth_write: bool = run_time()
     color_write_mask: np.uint32 = run_time()  # fragment.output_merge.write_mask of the colour mask
+    blending: bool = run_time()             # BLEND enabled (and a colour attachment to blend into)
+    blend_state: np.ndarray = run_time()    # fragment.blending.blend_state: factors, equations, blend colour
 
     def kernel_key(self):
         """The values of the fields the compiled kernels are specialized on."""

@@ -45,6 +45,7 @@ from pipeline.geometry.viewport import window_of_shaded_vertex
 from pipeline.fragment.pixel_formats import to_z24, pack_unorm8
 from pipeline.fragment.depth_test import passes
 from pipeline.fragment.output_merge import merge
+from pipeline.fragment.blending import blended
 from pipeline.compiler.kernel_module import registered_shaders, registered_structs
 """
 

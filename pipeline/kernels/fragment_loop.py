@@ -191,12 +191,14 @@ SHADE_SPAN = check_template('''
                             stored = depth_row[i]
                             keep = span_alive[i] & passes(depth_function, span_z24[i], stored)
                             old = color_row[i]
-                            color_row[i] = merge(old, span_color[i], color_mask) if keep else old
+                            color_row[i] = merge(old, blended(old, span_color[i], blending, blend_state), color_mask) \
+                                if keep else old
                             depth_row[i] = span_z24[i] if keep & depth_write else stored
                     else:
                         for i in range(last - first + 1):
                             old = color_row[i]
-                            color_row[i] = merge(old, span_color[i], color_mask) if span_alive[i] else old
+                            color_row[i] = merge(old, blended(old, span_color[i], blending, blend_state), color_mask) \
+                                if span_alive[i] else old
 ''')
 SHADE_FRAGMENTS = check_template('''
                     for i in range(last - first + 1):  # each fragment: depth test, shader, output merge
@@ -209,7 +211,8 @@ SHADE_FRAGMENTS = check_template('''
                         if not alive:
                             continue
 {stop_after_fragment}
-                        color[py, px] = merge(color[py, px], pack_unorm8(out_color), color_mask)
+                        old = color[py, px]
+                        color[py, px] = merge(old, blended(old, pack_unorm8(out_color), blending, blend_state), color_mask)
                         if depth_test and depth_write:
                             depth[py, px] = z24
 ''')
@@ -310,7 +313,9 @@ def _quad_writes():
     for lane in range(4):
         x, y = ("qx + 1" if lane & 1 else "qx"), ("py + 1" if lane >> 1 else "py")
         lines += [f"{pad}if keep{lane} and lane{lane}_alive:",
-                  f"{pad}    color[{y}, {x}] = merge(color[{y}, {x}], pack_unorm8(lane{lane}_colour), color_mask)",
+                  f"{pad}    old = color[{y}, {x}]",
+                  f"{pad}    color[{y}, {x}] = merge(old, blended(old, pack_unorm8(lane{lane}_colour), blending, "
+                  "blend_state), color_mask)",
                   f"{pad}    if depth_test and depth_write:",
                   f"{pad}        depth[{y}, {x}] = lane{lane}_z24"]
     return lines

@@ -130,6 +130,8 @@ def fragment_kernel(program):
     parameters += [Parameter("color", array(np.uint32, 2), "color"),
                    Parameter("depth", array(np.uint32, 2), "depth"),
                    Parameter("color_mask", MASK, "state.color_write_mask"),
+                   Parameter("blending", BOOL, "state.blending"),
+                   Parameter("blend_state", array(np.int32), "state.blend_state"),
                    Parameter("cull_mode", INT, "state.cull_mode"),
                    Parameter("front_is_ccw", BOOL, "state.front_is_ccw"),
                    Parameter("depth_test", BOOL, "state.depth_test"),
