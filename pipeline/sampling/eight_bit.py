@@ -26,7 +26,9 @@ def nearest_index(s, size, wrap, power_of_two, offset):
         f = s - _floor(s)
         f = f if f < _BELOW_ONE else _BELOW_ONE        # also NaN -> the clamp (lp_build_fract_safe)
         return int_of_float(f * np.float32(size))      # truncated
-    i = int_wrap(int_of_float(_floor(s * np.float32(size))) + offset)   # NaN, inf, |s*W| >= 2**31: INT_MIN
+    i = int_of_float(_floor(s * np.float32(size)))      # NaN, inf, |s*W| >= 2**31: INT_MIN
+    if offset != 0:
+        i = int_wrap(i + offset)
     if wrap == ts.REPEAT:
         return i & (size - 1)
     return min(max(i, 0), size - 1)
@@ -47,7 +49,9 @@ def linear_indices(s, size, wrap, power_of_two, offset):
         i0 = min(i0, size - 1)
         return i0, 0 if i0 == size - 1 else i0 + 1, weight
     u = int_wrap(int_of_float(_rint(s * np.float32(size << 8))) - 128)   # cvtps2dq: ties to even
-    weight, i0 = u & 255, int_wrap((u >> 8) + offset)
+    weight, i0 = u & 255, u >> 8
+    if offset != 0:
+        i0 = int_wrap(i0 + offset)
     if wrap == ts.REPEAT:
         i0 &= size - 1
         return i0, 0 if i0 == size - 1 else i0 + 1, weight
