@@ -26,6 +26,7 @@ class PipelineState:
     depth_test: bool = run_time()           # enabled and a depth attachment exists
     depth_function: int = run_time()        # fragment.depth_test codes (GL's bit patterns)
     depth_write: bool = run_time()
+    scissor: np.ndarray = run_time()        # the pixels that may be written: (x0, y0, x1, y1), ends excluded
     color_write_mask: np.uint32 = run_time()  # fragment.output_merge.write_mask of the colour mask
     blending: bool = run_time()             # BLEND enabled (and a colour attachment to blend into)
     blend_state: np.ndarray = run_time()    # fragment.blending.blend_state: factors, equations, blend colour

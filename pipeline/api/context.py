@@ -52,6 +52,7 @@ class Context(StrictAttributes):
         self.info = {"GL_RENDERER": "pipeline emulator (CPU, Numba)", "GL_VENDOR": "pipeline",
                      "GL_VERSION": "3.3 emulated"}
         self.version_code = 330
+        self._scissor_box = None  # GL's scissor test: None (off) or (x, y, width, height), as Framebuffer sets it
         self._textures = {}     # texture unit -> the Texture bound to it (texture.use)
         self._samplers = {}     # texture unit -> the Sampler bound to it (sampler.use), overriding its state
         self.extra = None
@@ -253,6 +254,7 @@ class Context(StrictAttributes):
             depth_write=bool(fbo.depth_mask),
             color_write_mask=output_merge.write_mask(self._active_color_mask) if fbo.color_attachments else
             np.uint32(0),
+            scissor=_pixel_box(self._scissor_box, fbo.size),
             blending=bool(self._flags & BLEND) and bool(fbo.color_attachments),
             blend_state=blending.blend_state(self._blend_func, self._blend_equation))
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
@@ -271,6 +273,17 @@ class Context(StrictAttributes):
             raise Error(f"render: {error}") from None
         finally:
             fbo._written()
+
+
+def _pixel_box(scissor, size):
+    """The pixels a draw may write, (x0, y0, x1, y1) with x1 and y1 excluded: the framebuffer, within the
+    scissor box if the test is on."""
+    width, height = size
+    if scissor is None:
+        return np.array([0, 0, width, height], np.int32)
+    x, y, w, h = scissor
+    return np.array([min(max(x, 0), width), min(max(y, 0), height), min(max(x + w, 0), width),
+                     min(max(y + h, 0), height)], np.int32)
 
 
 def _drawn_flags(flags, what):

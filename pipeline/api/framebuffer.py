@@ -41,31 +41,48 @@ class Framebuffer(StrictAttributes):
         self.width, self.height = self.size
         self.viewport = (0, 0, self.width, self.height)
         self.extra = None
+        self._scissor, self._scissor_enabled = (0, 0, self.width, self.height), False
         self.color_mask = (True, True, True, True)
         self.depth_mask = True
 
     @property
     def scissor(self):
-        """moderngl's: the whole framebuffer until set (the scissor test then passes everywhere)."""
-        return (0, 0, self.width, self.height)
+        """moderngl's: (x, y, width, height), the whole framebuffer until set; None turns the test off."""
+        return self._scissor
 
     @scissor.setter
     def scissor(self, value):
-        if value is not None and tuple(value) != (0, 0, self.width, self.height):
-            raise Error(f"framebuffer.scissor = {value!r}: the scissor test is not supported by the emulator yet "
-                        f"(only None or the whole framebuffer, {(0, 0, self.width, self.height)})")
+        if value is None:
+            self._scissor, self._scissor_enabled = (0, 0, self.width, self.height), False
+        else:
+            try:
+                x, y, width, height = (int(v) for v in value)
+            except (TypeError, ValueError):
+                raise Error(f"framebuffer.scissor: give (x, y, width, height) or None, not {value!r}") from None
+            if width < 0 or height < 0:
+                raise Error(f"framebuffer.scissor: a negative size {width}x{height} (GL_INVALID_VALUE)")
+            self._scissor, self._scissor_enabled = (x, y, width, height), True
+        if self.ctx.fbo is self:                       # moderngl applies it at once to the bound framebuffer
+            self.use_scissor()
+
+    def use_scissor(self):
+        """GL's scissor state after moderngl's use() or scissor setter: this framebuffer's, if enabled."""
+        self.ctx._scissor_box = self._scissor if self._scissor_enabled else None
 
     def use(self):
         self.ctx.fbo = self
+        self.use_scissor()
         self.ctx._active_color_mask = tuple(bool(c) for c in self.color_mask)
 
     def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, *, viewport=None, color=None):
         if color is not None:
             red, green, blue, alpha = (tuple(color) + (0.0, 0.0, 0.0, 0.0))[:4]
-        if viewport is None:
+        # moderngl clears the viewport given (through the scissor), else the scissor's box if it is enabled
+        box = viewport if viewport is not None else self._scissor if self._scissor_enabled else None
+        if box is None:
             rows, cols = slice(0, self.height), slice(0, self.width)
         else:
-            x, y, w, h = (0, 0, *viewport) if len(viewport) == 2 else viewport
+            x, y, w, h = (0, 0, *box) if len(box) == 2 else box
             rows = slice(max(y, 0), max(min(y + h, self.height), 0))
             cols = slice(max(x, 0), max(min(x + w, self.width), 0))
         packed = pixel_formats.clear_rgba8(red, green, blue, alpha)

@@ -61,7 +61,10 @@ def run_fragment_part(part_index, {parameters}):
             if nonfinite != zero:
                 continue
             sy0, sy1, sy2 = snap(window[i0, 1]), snap(window[i1, 1]), snap(window[i2, 1])
+            # the scissor box bounds the pixels, as llvmpipe's scissor planes bound coverage (lp_setup_tri.c):
+            # a quad's lanes outside it are helpers
             py_first, py_last = pixel_bounds(sy0, sy1, sy2, height)
+            py_first, py_last = max(py_first, scissor[1]), min(py_last, scissor[3] - 1)
             if not owns_rows(part, n_threads, py_first, py_last):
                 continue
             if cull_mode != 0 and through_pipeline[t] and draw_stage_culls(
@@ -82,6 +85,7 @@ def run_fragment_part(part_index, {parameters}):
             c1, dcdx1, dcdy1 = edge_setup(sx1, sy1, sx2, sy2)
             c2, dcdx2, dcdy2 = edge_setup(sx2, sy2, sx0, sy0)
             px_first, px_last = pixel_bounds(sx0, sx1, sx2, width)
+            px_first, px_last = max(px_first, scissor[0]), min(px_last, scissor[2] - 1)
             if px_first > px_last:
                 continue
             planes_ready = False

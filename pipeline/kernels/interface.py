@@ -129,6 +129,7 @@ def fragment_kernel(program):
     parameters += uniform_parameters(program.fragment)
     parameters += [Parameter("color", array(np.uint32, 2), "color"),
                    Parameter("depth", array(np.uint32, 2), "depth"),
+                   Parameter("scissor", array(np.int32), "state.scissor"),
                    Parameter("color_mask", MASK, "state.color_write_mask"),
                    Parameter("blending", BOOL, "state.blending"),
                    Parameter("blend_state", array(np.int32), "state.blend_state"),

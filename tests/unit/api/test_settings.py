@@ -16,8 +16,7 @@ def ctx():
 
 @pytest.mark.parametrize("name, value", [("wireframe", True), ("polygon_offset", (1.0, 1.0)),
                                          ("depth_clamp_range", (0.0, 1.0)),
-                                         ("provoking_vertex", constants.FIRST_VERTEX_CONVENTION),
-                                         ("scissor", (0, 0, 2, 2))])
+                                         ("provoking_vertex", constants.FIRST_VERTEX_CONVENTION)])
 def test_a_setting_not_drawn_yet_takes_its_default_and_refuses_the_rest(ctx, name, value):
     default = getattr(ctx, name)
     setattr(ctx, name, default)
@@ -49,3 +48,15 @@ def test_a_misspelled_attribute_raises(ctx):
         ctx.fbo.viewpor = (0, 0, 1, 1)
     ctx.extra = {"mine": 1}
     ctx.fbo.extra = "also mine"
+
+
+def test_the_scissor_is_moderngls(ctx):
+    """fbo.scissor reads the whole framebuffer until set; None turns the test off and reads it again; a
+    negative size is GL's GL_INVALID_VALUE."""
+    assert ctx.scissor == ctx.fbo.scissor == (0, 0, 4, 4)
+    ctx.scissor = (1, 2, 3, 9)
+    assert ctx.fbo.scissor == (1, 2, 3, 9) and ctx._scissor_box == (1, 2, 3, 9)
+    ctx.fbo.scissor = None
+    assert ctx.fbo.scissor == (0, 0, 4, 4) and ctx._scissor_box is None
+    with pytest.raises(pipeline.Error, match="negative size"):
+        ctx.scissor = (0, 0, -1, 2)
