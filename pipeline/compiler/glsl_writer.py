@@ -114,7 +114,7 @@ class _Stage:
         for variable in interface.outputs:
             lines.append(f"{_qualifier(variable.interpolation)}out {variable.type} {variable.name};")
         if kind == "fragment":
-            lines.append(f"out vec4 {self.colour};")
+            lines.append(f"out {interface.colour_type} {self.colour};")
         for helper in self.types.helpers:
             lines += ["", *_Function(self, helper).lines()]
         lines += ["", *_Function(self, self.types.shader).lines()]

@@ -1,7 +1,8 @@
 """A shader's interface, read from its signature: positional parameters are inputs (vertex attributes, or
 varyings for a fragment shader, or the stage's built-ins), keyword-only parameters are uniforms, and a
 vertex shader's return annotation names its varyings, e.g. `-> {"v_color": vec3, "v_id": flat(vec2)}`; it
-returns (gl_Position, *varyings) in that order. A fragment shader returns the colour (vec4)."""
+returns (gl_Position, *varyings) in that order. A fragment shader returns the colour (a vec4, or a float,
+vec2 or vec3 as annotated)."""
 import ast
 import inspect
 import textwrap
@@ -61,6 +62,7 @@ class ShaderInterface:
     inputs: list = field(default_factory=list)          # Variables, in parameter order (incl. built-ins)
     uniforms: list = field(default_factory=list)        # Variables
     outputs: list = field(default_factory=list)         # vertex: the varyings after gl_Position
+    colour_type: str = "vec4"                           # fragment: what it returns (GLSL's out float ... vec4)
 
     @property
     def builtins(self):
@@ -110,6 +112,19 @@ def module_helpers(function):
     return {name: value for name, value in function.__globals__.items()
             if isinstance(value, types.FunctionType) and value is not function
             and value.__code__.co_filename == filename}
+
+
+COLOUR_TYPES = ("float", "vec2", "vec3", "vec4")
+
+
+def _colour_type(annotation, where):
+    """A fragment shader's colour: a float or a float vector; the components it lacks are written as 0, as
+    llvmpipe writes an `out vec3` (measured: (r, g, b, 0))."""
+    name = shading_types.type_name_of(annotation) if not isinstance(annotation, dict) else None
+    if name not in COLOUR_TYPES:
+        raise ShaderCompileError(f"{where}: a fragment shader returns its colour: annotate it -> vec4 (or float, "
+                                 f"vec2, vec3), not {annotation!r}")
+    return name
 
 
 def _type_name(annotation, where):
@@ -168,6 +183,8 @@ def describe(function, kind):
                                      "(keyword-only parameters) or local variables")
         else:
             interface.inputs.append(variable)
+    if kind == "fragment":
+        interface.colour_type = _colour_type(annotations.get("return", shading_types.vec4), where)
     if kind == "vertex":
         returned = annotations.get("return", {})
         if not isinstance(returned, dict):

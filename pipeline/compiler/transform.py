@@ -258,6 +258,8 @@ def _rewritten(function, kind, names, types, namespace, compiled):
     tree = Algebraic(types.expression_types(function), _builtin_names(function), names,
                      function.__globals__).visit(source_tree(function))
     tree = _GlslSemantics(names, types).visit(tree)
+    if kind == "fragment":
+        _pad_colour(tree.body[0], types.shader.returns, names)
     tree = _Float32Literals(names).visit(rebalance(tree))
     if kind == "fragment" and quads.needs_quads(types.builtins_called):
         tree.body[0] = _quad_shader(tree.body[0], function, names, types)
@@ -274,6 +276,27 @@ def _rewritten(function, kind, names, types, namespace, compiled):
     local = {}
     exec(compile(tree, function.__code__.co_filename, "exec"), namespace, local)
     return local[function.__name__]
+
+
+def _pad_colour(definition, colour_type, names):
+    """A fragment shader's returned float, vec2 or vec3 as the vec4 the stage writes, its other components 0."""
+    missing = 4 - {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}[colour_type]
+    if not missing:
+        return
+    for node in _own_nodes(definition):
+        if isinstance(node, ast.Return) and node.value is not None:
+            node.value = ast.copy_location(ast.Call(ast.Name(names["vec4"], ast.Load()), [node.value] + [
+                ast.Constant(0.0)] * missing, []), node.value)
+
+
+def _own_nodes(definition):
+    """The nodes of a function, not of the functions defined in it."""
+    stack = list(definition.body)
+    while stack:
+        node = stack.pop()
+        yield node
+        stack += [child for child in ast.iter_child_nodes(node) if not isinstance(child, (ast.FunctionDef,
+                                                                                        ast.Lambda))]
 
 
 def _cross_lane_helpers(types):

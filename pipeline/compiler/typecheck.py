@@ -337,10 +337,11 @@ class _Checker:
             self.types.returns = result
         else:
             if not _always_returns(self.tree.body):
-                what = "gl_Position and its varyings" if self.kind == "vertex" else "a vec4 (or discard())"
+                what = "gl_Position and its varyings" if self.kind == "vertex" else \
+                    f"a {self.interface.colour_type} (or discard())"
                 raise self.error(self.tree.body[-1].end_lineno, f"must return {what} at the end")
             self.types.returns = ("vec4", *(v.type for v in self.interface.outputs)) if self.kind == "vertex" \
-                else "vec4"
+                else self.interface.colour_type
         return self.types
 
     def refuse_loop_variable_misuse(self):
@@ -567,8 +568,10 @@ class _Checker:
             return
         if self.kind == "fragment":
             got = self.expression(node.value) if node.value is not None else "nothing"
-            if not self.coerce(node.value, got, "vec4"):
-                raise self.error(node.lineno, f"returns {got}: a fragment shader returns the colour, a vec4")
+            wanted = self.interface.colour_type
+            if not self.coerce(node.value, got, wanted):
+                raise self.error(node.lineno, f"returns {got}: a fragment shader returns the colour, a {wanted} "
+                                              "as annotated")
             return
         outputs = self.interface.outputs
         values = node.value.elts if isinstance(node.value, ast.Tuple) else [node.value] if node.value else []
