@@ -56,7 +56,7 @@ class Context(StrictAttributes):
         self._textures = {}     # texture unit -> the Texture bound to it (texture.use)
         self._samplers = {}     # texture unit -> the Sampler bound to it (sampler.use), overriding its state
         self.extra = None
-        self._blend_func = (constants.ONE, constants.ZERO) * 2          # GL's initial state
+        self._blend_func = constants.DEFAULT_BLENDING * 2              # moderngl sets it at creation (moderngl.cpp)
         self._blend_equation = (constants.FUNC_ADD,) * 2
         self.point_size, self.line_width, self.multisample, self.patch_vertices = 1.0, 1.0, True, 3
         self.gc_mode, self.includes = None, {}

@@ -177,7 +177,9 @@ def _refuse_what_is_not_emulated(name, unit, state, view, stage, builtins):
     decides per quad, which the emulator does (compiler/quads.py); textureLod never takes the 8-bit path then."""
     if state.constant or not state.image_filters_differ:
         return
-    explicit = builtins[stage] & {"textureLod", "textureLodOffset", "textureProjLod", "textureProjLodOffset"}
+    # a lod per pixel (explicit or from gradients) never takes the 8-bit path with different filters
+    explicit = builtins[stage] & {"textureLod", "textureLodOffset", "textureProjLod", "textureProjLodOffset",
+                                  "textureGrad", "textureGradOffset", "textureProjGrad", "textureProjGradOffset"}
     implicit = builtins[stage] & set(quads.IMPLICIT_LOOKUPS)
     if explicit:
         used = min(explicit)

@@ -122,3 +122,4 @@ def reset_state(ctx) -> None:
     ctx.point_size = 1.0
     ctx.line_width = 1.0
     ctx.polygon_offset = (0.0, 0.0)
+    ctx.clear_samplers()                     # sampler objects left on units would override textures' state
