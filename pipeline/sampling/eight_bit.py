@@ -88,7 +88,7 @@ def filter_level(texels, ints, level, image, s, t, linear, offset_s, offset_t):
                      linear_indices(t, height, wrap_t, pot_t, offset_t))
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _bilinear(texels, offset, width, s_taps, t_taps):
     x0, x1, ws = s_taps
     y0, y1, wt = t_taps

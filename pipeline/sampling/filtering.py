@@ -56,7 +56,7 @@ def lookups(eight_bit_level, float_level):
     """The lookups of a target whose one-level filters are eight_bit_level(texels, ints, level, where, linear)
     (bytes, int64) and float_level(view, level, where, linear) (float32)."""
 
-    @register_jitable
+    @register_jitable(inline="always")
     def filter_levels(view, where, level0, level1, weight, minified, eight_bit_path):
         """The four channels (float32, before the swizzle) of a lookup whose levels lod.py chose. With different
         min and mag image filters a magnified lookup reads level0 with the mag filter and no mip filter
@@ -122,48 +122,48 @@ def lookups(eight_bit_level, float_level):
     return Lookups(lookup, lookup_implicit, lookup_biased, lookup_gradient)
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _image_8(texels, ints, level, where, linear):
     s, t, image, offset_s, offset_t = where
     return eight_bit.filter_level(texels, ints, level, image, s, t, linear, offset_s, offset_t)
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _image_float(view, level, where, linear):
     s, t, image, offset_s, offset_t = where
     return float_path.filter_level(view, level, image, s, t, linear, offset_s, offset_t)
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _volume_8(texels, ints, level, where, linear):
     s, t, r, offset_s, offset_t, offset_r = where
     return eight_bit.filter_volume(texels, ints, level, s, t, r, linear, (offset_s, offset_t, offset_r))
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _volume_float(view, level, where, linear):
     s, t, r, offset_s, offset_t, offset_r = where
     return float_path.filter_volume(view, level, s, t, r, linear, (offset_s, offset_t, offset_r))
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _face_8(texels, ints, level, where, linear):
     face, s, t = where                      # only NEAREST takes the 8-bit path on a seamless cube
     return eight_bit.filter_level(texels, ints, level, face, s, t, False, 0, 0)
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _face_float(view, level, where, linear):
     face, s, t = where
     return cube_map.filter_level(view, level, face, s, t, linear)
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _compared(texels, ints, level, where, linear):
     return 0, 0, 0, 0                       # a comparison never takes the 8-bit path (lp_bld_sample_soa.c:3739)
 
 
-@register_jitable
+@register_jitable(inline="always")
 def _compared_float(view, level, where, linear):
     s, t, reference, offset_s, offset_t = where
     result = depth_compare.filter_level(view, level, s, t, reference, linear, offset_s, offset_t)
