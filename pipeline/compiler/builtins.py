@@ -54,7 +54,8 @@ class Builtin:
 
 
 _ONE_SAMPLER = {"SC": "samplerCube", "SA": "sampler2DArray", "S3": "sampler3D", "SS": "sampler2DShadow"}
-_FIXED = {"f": "float", "i": "int", "u": "uint", "b": "bool", "v2": "vec2", "v3": "vec3", "v4": "vec4", "iv2": "ivec2", "iv3": "ivec3"}
+_FIXED = {"f": "float", "i": "int", "u": "uint", "b": "bool", "v2": "vec2", "v3": "vec3", "v4": "vec4", "iv2": "ivec2",
+          "iv3": "ivec3"}
 _GENERIC = {"T": FLOAT_TYPES, "I": ("int", "ivec2", "ivec3", "ivec4"), "U": ("uint", "uvec2", "uvec3", "uvec4"),
             "M": MATRIX_TYPES, "V": ("vec2", "vec3", "vec4"), "IV": ("ivec2", "ivec3", "ivec4"),
             "UV": ("uvec2", "uvec3", "uvec4"), "B": ("bvec2", "bvec3", "bvec4"),

@@ -216,7 +216,8 @@ SHADE_FRAGMENTS = check_template('''
                             continue
 {stop_after_fragment}
                         old = color[py, px]
-                        color[py, px] = merge(old, blended(old, pack_unorm8(out_color), blending, blend_state), color_mask)
+                        color[py, px] = merge(old, blended(old, pack_unorm8(out_color), blending, blend_state),
+                                              color_mask)
                         if depth_test and depth_write:
                             depth[py, px] = z24
 ''')

@@ -201,8 +201,9 @@ class UnitBindings:
             state = SamplerState(texture, sampler)
             reader = reading_sampler(texture, state.compare)
             if reader != sampler_type:
+                read_by = f"a {reader}" if reader else "no sampler type the emulator has"
                 raise Error(f"uniform {uniform_name!r} is a {sampler_type}, but the texture on unit {unit} "
-                            f"({_describe(texture, state)}) is read by {'a ' + reader if reader else 'no sampler type the emulator has'}")
+                            f"({_describe(texture, state)}) is read by {read_by}")
         complete = texture is not None and _complete(texture, SamplerState(texture, sampler))
         # an incomplete texture without a sampler object: the fallback texture object's own state
         state = SamplerState(texture, sampler) if complete or sampler is not None else \

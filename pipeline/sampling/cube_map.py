@@ -83,7 +83,8 @@ def _face_derivative(face, negative, sc, tc, inverse, half_inverse, ds, dt, dr):
 
 @register_jitable
 def rho2(ints, s, t, r, dx, dy):
-    """rho^2 of one pixel from the derivatives of its direction (dx, dy: (ds, dt, dr) along x and y): each through the pixel's face projection, then
+    """rho^2 of one pixel from the derivatives of its direction (dx, dy: (ds, dt, dr) along x and y): each
+    through the pixel's face projection, then
     max((N ds/dx)^2 + (N dt/dx)^2, ...) with N the base level's size; inf or NaN gives 0 (lp_build_rho)."""
     face, (sc, tc), ma = face_of(s, t, r)
     negative = floatBitsToInt(ma) < 0
