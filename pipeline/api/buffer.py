@@ -1,14 +1,18 @@
 """moderngl.Buffer: bytes that vertex arrays read."""
 from .errors import Error, as_bytes
+from .strict import StrictAttributes
 
 
-class Buffer:
+class Buffer(StrictAttributes):
+    _PUBLIC = ("ctx", "dynamic", "version", "extra")
+
     def __init__(self, ctx, data=None, reserve=0, dynamic=False):
         if data is not None and reserve:
             raise Error("buffer: give data or reserve, not both")
         if data is None and not reserve:
             raise Error("buffer: missing data or reserve (as moderngl)")
         self.ctx = ctx
+        self.extra = None
         self.dynamic = dynamic
         self._data = bytearray(as_bytes(data)) if data is not None else bytearray(int(reserve))
         self.version = 0  # bumped by every change: draws cache what they derive from the contents

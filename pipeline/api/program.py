@@ -12,6 +12,7 @@ from ..sampling.binding import UnitBindings
 from ..shading.types import SAMPLERS
 from .constants import MAX_TEXTURE_UNITS
 from .errors import Error, as_bytes
+from .strict import StrictAttributes
 
 
 class _Member:
@@ -98,9 +99,12 @@ class Attribute(_Member):
         self.shape = "i" if variable.is_integer else "f"   # moderngl's letter for the scalars ('i' for uints too)
 
 
-class Program:
+class Program(StrictAttributes):
+    _PUBLIC = ("ctx", "extra")
+
     def __init__(self, ctx, vertex_shader, fragment_shader):
         self.ctx = ctx
+        self.extra = None
         linked = link(vertex_shader, fragment_shader)
         # the drawing loops, and with ctx.stage_times the loop variants that time the fused stages
         variants = fragment_loop.STAGES if ctx.stage_times is not None else (fragment_loop.DRAW,)

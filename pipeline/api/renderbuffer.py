@@ -2,9 +2,13 @@
 import numpy as np
 
 from .errors import Error
+from .strict import StrictAttributes
 
 
-class Renderbuffer:
+class Renderbuffer(StrictAttributes):
+    _PUBLIC = ("ctx", "size", "width", "height", "components", "samples", "dtype", "depth", "array", "packed",
+               "extra")
+
     def __init__(self, ctx, size, components=4, samples=0, dtype="f1", depth=False):
         width, height = size
         if width < 0 or height < 0:
@@ -14,6 +18,7 @@ class Renderbuffer:
         if not depth and (dtype != "f1" or components != 4):
             raise Error("renderbuffer: only 4-component 'f1' (RGBA8) colour renderbuffers are supported")
         self.ctx = ctx
+        self.extra = None
         self.size = (int(width), int(height))
         self.width, self.height = self.size
         self.components = 1 if depth else components

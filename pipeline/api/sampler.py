@@ -6,9 +6,12 @@ from ..sampling import texture_state as ts
 from . import constants
 from .errors import Error
 from .texture_base import COMPARE_FUNCS, check_anisotropy, check_filter, check_repeat
+from .strict import StrictAttributes
 
 
-class Sampler:
+class Sampler(StrictAttributes):
+    _PUBLIC = ("ctx", "extra", "min_lod", "max_lod", "texture")
+
     def __init__(self, ctx, repeat_x=True, repeat_y=True, repeat_z=True, filter=None, anisotropy=1.0,
                  compare_func="?", border_color=None, min_lod=-1000.0, max_lod=1000.0, texture=None):
         self.ctx = ctx

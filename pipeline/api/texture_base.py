@@ -20,6 +20,7 @@ from ..sampling import mipmaps, texel_formats
 from ..sampling import texture_state as ts
 from . import constants
 from .errors import Error
+from .strict import StrictAttributes
 
 _ALIGNMENTS = (1, 2, 4, 8)
 SWIZZLE_LETTERS = "RGBA01"
@@ -148,7 +149,9 @@ def check_components(components, what):
         raise Error(f"{what}: the components must be 1, 2, 3 or 4, not {components!r}")
 
 
-class TextureBase:
+class TextureBase(StrictAttributes):
+    _PUBLIC = ("ctx", "extra", "version")
+
     """The state and methods every texture object has. A subclass sets _target and _what (its name in
     messages), calls _start, and gives write, read and read_into with moderngl's arguments for its kind."""
 

@@ -8,6 +8,7 @@ from .buffer import Buffer
 from .constants import TRIANGLES
 from .errors import Error
 from .program import Attribute, Program
+from .strict import StrictAttributes
 
 
 @dataclass
@@ -17,7 +18,9 @@ class _Binding:
     field: Field
 
 
-class VertexArray:
+class VertexArray(StrictAttributes):
+    _PUBLIC = ("ctx", "program", "index_buffer", "index_element_size", "mode", "instances", "extra")
+
     def __init__(self, ctx, program, content, index_buffer=None, index_element_size=4, mode=None):
         if not isinstance(program, Program):
             raise Error(f"vertex_array: expected a Program, got {type(program).__name__}")
@@ -26,6 +29,7 @@ class VertexArray:
         if index_buffer is not None and not isinstance(index_buffer, Buffer):
             raise Error(f"vertex_array: index_buffer must be a Buffer, not {type(index_buffer).__name__}")
         self.ctx = ctx
+        self.extra = None
         self.program = program
         self.index_buffer = index_buffer
         self.index_element_size = index_element_size

@@ -1,10 +1,12 @@
 """No moderngl setting is accepted and ignored: the ones the emulator does not draw yet take only their
 default (anything else raises an Error naming the setting), blend factors and equations are GL's, and an
 attribute moderngl's objects do not have is a typo (AttributeError)."""
+import numpy as np
 import pytest
 
 import pipeline
 from pipeline.api import constants
+from pipeline.glsl import vec3, vec4
 
 
 @pytest.fixture
@@ -60,3 +62,23 @@ def test_the_scissor_is_moderngls(ctx):
     assert ctx.fbo.scissor == (0, 0, 4, 4) and ctx._scissor_box is None
     with pytest.raises(pipeline.Error, match="negative size"):
         ctx.scissor = (0, 0, -1, 2)
+
+
+def vertex(in_pos: vec3) -> {}:
+    return vec4(in_pos, 1.0)
+
+
+def fragment() -> vec4:
+    return vec4(1.0)
+
+
+def test_every_object_refuses_an_attribute_moderngl_lacks(ctx):
+    program = ctx.program(vertex_shader=vertex, fragment_shader=fragment)
+    buffer = ctx.buffer(np.zeros(9, "f4").tobytes())
+    objects = [program, buffer, ctx.vertex_array(program, [(buffer, "3f", "in_pos")]), ctx.renderbuffer((2, 2)),
+               ctx.texture((2, 2), 4), ctx.texture_cube((2, 2), 4), ctx.texture_array((2, 2, 2), 4),
+               ctx.texture3d((2, 2, 2), 4), ctx.depth_texture((2, 2)), ctx.sampler()]
+    for thing in objects:
+        thing.extra = "user data"
+        with pytest.raises(AttributeError, match=f"'{type(thing).__name__}' object has no attribute 'fliter'"):
+            thing.fliter = 1
