@@ -26,6 +26,9 @@ class PipelineState:
     depth_test: bool = run_time()           # enabled and a depth attachment exists
     depth_function: int = run_time()        # fragment.depth_test codes (GL's bit patterns)
     depth_write: bool = run_time()
+    polygon_offset: bool = run_time()       # GL_POLYGON_OFFSET_FILL (moderngl: a non-zero ctx.polygon_offset)
+    offset_units: np.float32 = run_time()   # raster.interpolation.depth_offset_units of the units
+    offset_factor: np.float32 = run_time()
     scissor: np.ndarray = run_time()        # the pixels that may be written: (x0, y0, x1, y1), ends excluded
     color_write_mask: np.uint32 = run_time()  # fragment.output_merge.write_mask of the colour mask
     blending: bool = run_time()             # BLEND enabled (and a colour attachment to blend into)

@@ -4,6 +4,7 @@ import numpy as np
 from ..draw import draw_triangles, draw_triangles_timed
 from ..fragment import blending, depth_test, output_merge
 from ..geometry import culling
+from ..raster import interpolation
 from ..geometry.vertex_fetch import DrawError
 from ..state import PipelineState
 from . import constants
@@ -35,7 +36,6 @@ class Context(StrictAttributes):
     _PUBLIC = ("debug", "stage_times", "fbo", "cull_face", "front_face", "info", "version_code", "extra",
                "point_size", "line_width", "multisample", "patch_vertices", "gc_mode", "includes")
     wireframe = not_drawn_yet("ctx", "wireframe", False, "wireframe drawing")
-    polygon_offset = not_drawn_yet("ctx", "polygon_offset", (0.0, 0.0), "polygon offset")
     depth_clamp_range = not_drawn_yet("ctx", "depth_clamp_range", None, "depth clamping")
     provoking_vertex = not_drawn_yet("ctx", "provoking_vertex", constants.LAST_VERTEX_CONVENTION,
                                      "the first-vertex convention for flat varyings")
@@ -56,6 +56,7 @@ class Context(StrictAttributes):
         self._textures = {}     # texture unit -> the Texture bound to it (texture.use)
         self._samplers = {}     # texture unit -> the Sampler bound to it (sampler.use), overriding its state
         self.extra = None
+        self._polygon_offset = (0.0, 0.0)
         self._blend_func = constants.DEFAULT_BLENDING * 2              # moderngl sets it at creation (moderngl.cpp)
         self._blend_equation = (constants.FUNC_ADD,) * 2
         self.point_size, self.line_width, self.multisample, self.patch_vertices = 1.0, 1.0, True, 3
@@ -80,6 +81,19 @@ class Context(StrictAttributes):
         if value not in depth_test.FUNCTIONS:
             raise Error(f"depth_func must be one of {', '.join(depth_test.FUNCTIONS)}, not {value!r}")
         self._depth_func = value
+
+    @property
+    def polygon_offset(self):
+        """(factor, units) of glPolygonOffset; moderngl enables the offset whenever one is non-zero."""
+        return self._polygon_offset
+
+    @polygon_offset.setter
+    def polygon_offset(self, value):
+        try:
+            factor, units = (float(np.float32(v)) for v in value)
+        except (TypeError, ValueError):
+            raise Error(f"ctx.polygon_offset: give (factor, units), not {value!r}") from None
+        self._polygon_offset = (factor, units)
 
     @property
     def blend_func(self):
@@ -254,6 +268,9 @@ class Context(StrictAttributes):
             depth_write=bool(fbo.depth_mask),
             color_write_mask=output_merge.write_mask(self._active_color_mask) if fbo.color_attachments else
             np.uint32(0),
+            polygon_offset=self._polygon_offset != (0.0, 0.0),
+            offset_units=interpolation.depth_offset_units(self._polygon_offset[1]),
+            offset_factor=np.float32(self._polygon_offset[0]),
             scissor=_pixel_box(self._scissor_box, fbo.size),
             blending=bool(self._flags & BLEND) and bool(fbo.color_attachments),
             blend_state=blending.blend_state(self._blend_func, self._blend_equation))

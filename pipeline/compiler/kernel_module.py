@@ -38,7 +38,7 @@ from pipeline.sampling.texture_state import {', '.join(view.__name__ for view in
 from pipeline.kernels.jit import kernel, parallel_kernel
 from pipeline.kernels.denormals import flush_denormals, restore_fp_state
 from pipeline.raster.rasterizer import snap, signed_area, edge_setup, pixel_bounds, row_span, owns_rows, BAND_BITS
-from pipeline.raster.interpolation import setup_deltas, plane, evaluate
+from pipeline.raster.interpolation import setup_deltas, plane, evaluate, depth_offset
 from pipeline.geometry.culling import is_front_facing, is_culled, draw_stage_culls
 from pipeline.geometry.clipping import outcode
 from pipeline.geometry.viewport import window_of_shaded_vertex

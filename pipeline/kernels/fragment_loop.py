@@ -89,7 +89,7 @@ def run_fragment_part(part_index, {parameters}):
             if px_first > px_last:
                 continue
             planes_ready = False
-            z_a0 = z_dadx = z_dady = w_a0 = w_dadx = w_dady = zero
+            z_a0 = z_dadx = z_dady = w_a0 = w_dadx = w_dady = z_offset = zero
 {plane_defaults}
             for band in range(py_first >> BAND_BITS, (py_last >> BAND_BITS) + 1):
                 if band % n_threads != part{setup_only_skip}:
@@ -108,6 +108,10 @@ PLANES = check_template('''
                                                               window[i2, 0], window[i2, 1])
                         z_a0, z_dadx, z_dady = plane(window[i0, 2], window[i1, 2], window[i2, 2],
                                                      x0, y0, dx01, dy01, dx20, dy20)
+                        if polygon_offset:  # one per triangle, added to every pixel's z
+                            z_offset = depth_offset(x0, y0, window[i0, 2], window[i1, 0], window[i1, 1],
+                                                    window[i1, 2], window[i2, 0], window[i2, 1], window[i2, 2],
+                                                    offset_units, offset_factor)
                         w_a0, w_dadx, w_dady = plane(window[i0, 3], window[i1, 3], window[i2, 3],
                                                      x0, y0, dx01, dy01, dx20, dy20)
 {plane_setup}
@@ -126,6 +130,8 @@ ROWS = check_template('''
                     for i in range(last - first + 1):  # the span's depth and varyings, as arrays (SIMD)
                         fx = np.float32(first + i)
                         z = evaluate(z_a0, z_dadx, z_dady, fx, fy)
+                        if polygon_offset:
+                            z = z + z_offset
                         span_z[i] = z
                         span_z24[i] = to_z24(z)
                         inverse_w = evaluate(w_a0, w_dadx, w_dady, fx, fy)
@@ -292,6 +298,8 @@ def _quad_lanes(program, code):
         first, last = f"first{dy}", f"last{dy}"
         lines += [f"{pad}{name}_x, {name}_y = np.float32({x}), np.float32({y})",
                   f"{pad}{name}_z = evaluate(z_a0, z_dadx, z_dady, {name}_x, {name}_y)",
+                  f"{pad}if polygon_offset:",
+                  f"{pad}    {name}_z = {name}_z + z_offset",
                   f"{pad}{name}_z24 = to_z24({name}_z)",
                   f"{pad}{name}_inverse_w = evaluate(w_a0, w_dadx, w_dady, {name}_x, {name}_y)",
                   f"{pad}{name}_w = one / {name}_inverse_w",

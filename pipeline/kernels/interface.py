@@ -50,7 +50,7 @@ def storage_array(variable):
     return array(np.int32 if variable.is_integer else np.float32)
 
 
-INT, BOOL, MASK = numba.types.int64, numba.types.boolean, numba.types.uint32
+INT, BOOL, MASK, FLOAT = numba.types.int64, numba.types.boolean, numba.types.uint32, numba.types.float32
 
 
 @dataclass(frozen=True)
@@ -138,6 +138,9 @@ def fragment_kernel(program):
                    Parameter("depth_test", BOOL, "state.depth_test"),
                    Parameter("depth_function", INT, "state.depth_function"),
                    Parameter("depth_write", BOOL, "state.depth_write"),
+                   Parameter("polygon_offset", BOOL, "state.polygon_offset"),
+                   Parameter("offset_units", FLOAT, "state.offset_units"),
+                   Parameter("offset_factor", FLOAT, "state.offset_factor"),
                    Parameter("n_threads", INT, "n_threads")]
     return KernelInterface("run_fragment_stage", ["triangles", "through_pipeline", "window", "varyings", "uniforms",
                                                   "color", "depth", "state", "n_threads"], parameters)

@@ -26,6 +26,28 @@ def setup_deltas(x0, y0, x1, y1, x2, y2):
 
 
 @kernel
+def depth_offset(x0, y0, z0, x1, y1, z1, x2, y2, z2, units, factor):
+    """glPolygonOffset's offset of a filled triangle, one float32 for it from its setup-order vertices
+    (lp_state_setup.c lp_do_offset_tri, notes/llvmpipe-depth-state.md section 2): the depth slope from its own
+    cross product, max(|dz/dx|, |dz/dy|) (an unordered compare), times factor, plus `units` already scaled
+    (depth_offset_units). Each step a float32 operation, no fma."""
+    dx01, dy01, dz01 = x0 - x1, y0 - y1, z0 - z1
+    dx20, dy20, dz20 = x2 - x0, y2 - y0, z2 - z0
+    ooa = _ONE / (dx01 * dy20 - dy01 * dx20)
+    res1 = dz20 * dy01 - dy20 * dz01
+    res2 = dx20 * dz01 - dz20 * dx01
+    dzdx, dzdy = abs(res1 * ooa), abs(res2 * ooa)
+    slope = dzdx if not dzdx <= dzdy else dzdy
+    return units + slope * factor
+
+
+def depth_offset_units(units):
+    """A polygon-offset unit on a Z24 buffer: float32(units * (1 / 0xffffff) * 2) in double; the 2 is
+    llvmpipe's (lp_state_setup.c:794)."""
+    return np.float32(float(np.float32(units)) * (1.0 / 0xFFFFFF) * 2)
+
+
+@kernel
 def plane(a0, a1, a2, x0, y0, dx01, dy01, dx20, dy20):
     """(a0', dadx, dady) of the attribute with vertex values a0, a1, a2; deltas from setup_deltas."""
     da01 = a0 - a1

@@ -16,8 +16,7 @@ def ctx():
     return ctx
 
 
-@pytest.mark.parametrize("name, value", [("wireframe", True), ("polygon_offset", (1.0, 1.0)),
-                                         ("depth_clamp_range", (0.0, 1.0)),
+@pytest.mark.parametrize("name, value", [("wireframe", True), ("depth_clamp_range", (0.0, 1.0)),
                                          ("provoking_vertex", constants.FIRST_VERTEX_CONVENTION)])
 def test_a_setting_not_drawn_yet_takes_its_default_and_refuses_the_rest(ctx, name, value):
     default = getattr(ctx, name)
