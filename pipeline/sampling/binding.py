@@ -197,17 +197,16 @@ class UnitBindings:
     def view(self, ctx, unit, sampler_type, uniform_name):
         """(view, SamplerState) of the unit for a uniform of `sampler_type`."""
         texture, sampler = ctx._textures.get(unit), ctx._samplers.get(unit)
+        given = SamplerState(texture, sampler) if texture is not None or sampler is not None else None
         if texture is not None:
-            state = SamplerState(texture, sampler)
-            reader = reading_sampler(texture, state.compare)
+            reader = reading_sampler(texture, given.compare)
             if reader != sampler_type:
                 read_by = f"a {reader}" if reader else "no sampler type the emulator has"
                 raise Error(f"uniform {uniform_name!r} is a {sampler_type}, but the texture on unit {unit} "
-                            f"({_describe(texture, state)}) is read by {read_by}")
-        complete = texture is not None and _complete(texture, SamplerState(texture, sampler))
+                            f"({_describe(texture, given)}) is read by {read_by}")
+        complete = texture is not None and _complete(texture, given)
         # an incomplete texture without a sampler object: the fallback texture object's own state
-        state = SamplerState(texture, sampler) if complete or sampler is not None else \
-            SamplerState(None, None, _FALLBACK_FILTER)
+        state = given if complete or sampler is not None else SamplerState(None, None, _FALLBACK_FILTER)
         # the fallback with its own state: every lookup gives its one texel
         state.constant = not complete and sampler is None
         key = (texture, texture.version if texture is not None else None, complete, sampler_type, state.key)

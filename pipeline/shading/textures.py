@@ -171,36 +171,26 @@ textureSize = _by_target("textureSize", "The size of level lod (from the base le
                           "3D": _size3})
 
 
+def _stored(view, value):
+    """A fetched texel channel as the shader reads it: a float texture's decoded (float_path.decode), an
+    integer one's as it is."""
+    return float_path.decode(view.ints, value) if view.texels.dtype == np.float32 else value
+
+
+@overload(_stored)
+def _stored_overload(view, value):
+    if view[0].dtype == types.float32:
+        return lambda view, value: float_path.decode(view.ints, value)
+    return lambda view, value: np.int64(value)
+
+
+@register_jitable
 def _fetch(sampler, x, y, z, lod):
     index = texel_index(sampler.ints, x, y, z, lod)
     at = max(index, 0)
     texels = sampler.texels
-    if texels.dtype == np.float32:
-        decode = float_path.decode
-        return gvec4(sampler, decode(sampler.ints, texels[at]), decode(sampler.ints, texels[at + 1]),
-                     decode(sampler.ints, texels[at + 2]), decode(sampler.ints, texels[at + 3]), index >= 0)
-    return gvec4(sampler, texels[at], texels[at + 1], texels[at + 2], texels[at + 3], index >= 0)
-
-
-@overload(_fetch)
-def _fetch_overload(sampler, x, y, z, lod):
-    if sampler[0].dtype == types.float32:
-        def fetch(sampler, x, y, z, lod):
-            index = texel_index(sampler.ints, x, y, z, lod)
-            at = max(index, 0)
-            ints, texels = sampler.ints, sampler.texels
-            return gvec4(sampler, float_path.decode(ints, texels[at]), float_path.decode(ints, texels[at + 1]),
-                         float_path.decode(ints, texels[at + 2]), float_path.decode(ints, texels[at + 3]),
-                         index >= 0)
-        return fetch
-
-    def fetch_integer(sampler, x, y, z, lod):
-        index = texel_index(sampler.ints, x, y, z, lod)
-        at = max(index, 0)
-        texels = sampler.texels
-        return gvec4(sampler, np.int64(texels[at]), np.int64(texels[at + 1]), np.int64(texels[at + 2]),
-                     np.int64(texels[at + 3]), index >= 0)
-    return fetch_integer
+    return gvec4(sampler, _stored(sampler, texels[at]), _stored(sampler, texels[at + 1]),
+                 _stored(sampler, texels[at + 2]), _stored(sampler, texels[at + 3]), index >= 0)
 
 
 def _fetch2(sampler, p, lod, offset):
