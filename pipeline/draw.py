@@ -68,8 +68,8 @@ class DrawPlan:
     a time, so memory does not grow with the draw; a draw of up to KEPT_PLAN_TRIANGLES keeps them, so that
     redrawing it is cheap."""
 
-    def __init__(self, program, bindings, sequence, mode, instances, indexed, element_size):
-        self.sequence, self.mode = sequence, mode
+    def __init__(self, program, bindings, sequence, mode, instances, indexed, element_size, first_provoking=False):
+        self.sequence, self.mode, self.first_provoking = sequence, mode, first_provoking
         self.n_triangles = primitive_assembly.triangle_count(mode, len(sequence))
         self.attributes, self.ranges, self._kept = [], [], []
         if self.n_triangles == 0:
@@ -97,7 +97,8 @@ class DrawPlan:
         per_segment = self.segments.per_segment
         first = first_segment * per_segment
         last = min(last_segment * per_segment, self.n_triangles)
-        corners = self.sequence[primitive_assembly.triangle_order(self.mode, len(self.sequence), first, last)]
+        corners = self.sequence[primitive_assembly.triangle_order(self.mode, len(self.sequence), first, last,
+                                                                   self.first_provoking)]
         fetched = [self.segments.fetched(s) for s in range(first_segment, last_segment)]
         fetched_ids = np.concatenate(fetched)
         vertex_ids, slot_of = _shaded_vertices(corners, fetched_ids)
@@ -182,10 +183,10 @@ def _batches(segments, n_triangles, instances):
 
 
 def _vertex_stage(compiled, plan, vertex_uniforms, batch, state):
-    scale, translate = viewport.viewport_transform_constants(state.viewport)
+    scale, translate = viewport.viewport_transform_constants(state.viewport, state.depth_range)
     outputs = VertexOutputs.of(batch, compiled)
     outside = compiled.call_vertex_kernel(compiled.run_vertex_shader, batch, plan.attributes, vertex_uniforms,
-                                          scale, translate, outputs)
+                                          scale, translate, state.clip_planes, outputs)
     return outputs, outside   # outside: whether some vertex is outside a clip plane
 
 
@@ -197,12 +198,12 @@ def _clip_stage(compiled, batch, outputs, outside, state):
     if not outside:
         return batch.triangles, np.zeros(len(batch.triangles), np.bool_), window, varyings
     # some vertex is outside a clip plane: Mesa's pipeline and the clipper
-    scale, translate = viewport.viewport_transform_constants(state.viewport)
+    scale, translate = viewport.viewport_transform_constants(state.viewport, state.depth_range)
     through_pipeline = clipping.through_pipeline(outputs.codes, batch.fetched_slots, batch.fetched_starts,
                                                  batch.segment_of_triangle, batch.instances, len(batch.vertex_ids))
     _, window, varyings, triangles, through_pipeline = clipping.clip_triangles(
         outputs.positions.reshape(n_slots, 4), window, varyings, batch.triangles, outputs.codes, through_pipeline,
-        compiled.program.interpolation_modes, scale, translate)
+        compiled.program.interpolation_modes, scale, translate, state.first_provoking)
     return triangles, through_pipeline, window, varyings
 
 

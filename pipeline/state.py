@@ -21,6 +21,10 @@ def specialized():
 @dataclass(frozen=True)
 class PipelineState:
     viewport: tuple = run_time()            # (x, y, width, height), before glViewport's clamping
+    depth_range: tuple = run_time()         # glDepthRange's (near, far), float32 in [0, 1]
+    depth_bounds: tuple = run_time()        # the depth clamp's float32 [low, high]: (0, 1) without it
+    clip_planes: int = run_time()           # the outcode bits clipped against: no near and far under depth clamp
+    first_provoking: bool = run_time()      # FIRST_VERTEX_CONVENTION: vertex order, flat varyings, clipper fans
     cull_mode: int = run_time()             # geometry.culling.CULL_*
     front_is_ccw: bool = run_time()
     depth_test: bool = run_time()           # enabled and a depth attachment exists

@@ -3,7 +3,8 @@ import numpy as np
 
 from ..draw import draw_triangles, draw_triangles_timed
 from ..fragment import blending, depth_test, output_merge
-from ..geometry import culling
+from ..geometry import clipping, culling
+from ..geometry.viewport import viewport_transform_constants
 from ..raster import interpolation
 from ..geometry.vertex_fetch import DrawError
 from ..state import PipelineState
@@ -36,9 +37,6 @@ class Context(StrictAttributes):
     _PUBLIC = ("debug", "stage_times", "fbo", "cull_face", "front_face", "info", "version_code", "extra",
                "point_size", "line_width", "multisample", "patch_vertices", "gc_mode", "includes")
     wireframe = not_drawn_yet("ctx", "wireframe", False, "wireframe drawing")
-    depth_clamp_range = not_drawn_yet("ctx", "depth_clamp_range", None, "depth clamping")
-    provoking_vertex = not_drawn_yet("ctx", "provoking_vertex", constants.LAST_VERTEX_CONVENTION,
-                                     "the first-vertex convention for flat varyings")
 
     def __init__(self, debug=False, stage_timing=False):
         self.debug = debug
@@ -57,6 +55,8 @@ class Context(StrictAttributes):
         self._samplers = {}     # texture unit -> the Sampler bound to it (sampler.use), overriding its state
         self.extra = None
         self._polygon_offset = (0.0, 0.0)
+        self._provoking_vertex = constants.LAST_VERTEX_CONVENTION
+        self._depth_clamp_range = None
         self._blend_func = constants.DEFAULT_BLENDING * 2              # moderngl sets it at creation (moderngl.cpp)
         self._blend_equation = (constants.FUNC_ADD,) * 2
         self.point_size, self.line_width, self.multisample, self.patch_vertices = 1.0, 1.0, True, 3
@@ -94,6 +94,33 @@ class Context(StrictAttributes):
         except (TypeError, ValueError):
             raise Error(f"ctx.polygon_offset: give (factor, units), not {value!r}") from None
         self._polygon_offset = (factor, units)
+
+    @property
+    def provoking_vertex(self):
+        """FIRST_VERTEX_CONVENTION or LAST_VERTEX_CONVENTION (GL's default): the vertex flat varyings come from."""
+        return self._provoking_vertex
+
+    @provoking_vertex.setter
+    def provoking_vertex(self, value):
+        if value not in (constants.FIRST_VERTEX_CONVENTION, constants.LAST_VERTEX_CONVENTION):
+            raise Error(f"ctx.provoking_vertex must be FIRST_VERTEX_CONVENTION or LAST_VERTEX_CONVENTION, "
+                        f"not {value!r}")
+        self._provoking_vertex = value
+
+    @property
+    def depth_clamp_range(self):
+        """None, or (near, far): as moderngl, GL_DEPTH_CLAMP on with glDepthRange(near, far); None: off, (0, 1)."""
+        return self._depth_clamp_range
+
+    @depth_clamp_range.setter
+    def depth_clamp_range(self, value):
+        if value is not None:
+            try:
+                near, far = (float(v) for v in value)
+            except (TypeError, ValueError):
+                raise Error(f"ctx.depth_clamp_range: give None or (near, far), not {value!r}") from None
+            value = (near, far)
+        self._depth_clamp_range = value
 
     @property
     def blend_func(self):
@@ -259,8 +286,13 @@ class Context(StrictAttributes):
         if self.front_face not in ("ccw", "cw"):
             raise Error(f"front_face must be 'ccw' or 'cw', not {self.front_face!r}")
         has_depth = fbo.depth_attachment is not None
+        depth_range = _depth_range(self._depth_clamp_range)
         state = PipelineState(
             viewport=tuple(fbo.viewport),
+            depth_range=depth_range,
+            depth_bounds=_depth_bounds(fbo.viewport, depth_range) if self._depth_clamp_range else _NO_DEPTH_CLAMP,
+            clip_planes=clipping.XY_PLANES if self._depth_clamp_range else clipping.ALL_PLANES,
+            first_provoking=self._provoking_vertex == constants.FIRST_VERTEX_CONVENTION,
             cull_mode=_CULL_FACES[self.cull_face] if self._flags & CULL_FACE else culling.CULL_NONE,
             front_is_ccw=self.front_face == "ccw",
             depth_test=bool(self._flags & DEPTH_TEST) and has_depth,
@@ -280,7 +312,8 @@ class Context(StrictAttributes):
             np.zeros((fbo.height, fbo.width), np.uint32)
         program = vao.program
         try:
-            arguments = (program._kernels, vao._plan(mode, vertices, first, instances), program._draw_uniforms(),
+            plan = vao._plan(mode, vertices, first, instances, state.first_provoking)
+            arguments = (program._kernels, plan, program._draw_uniforms(),
                          color, depth, state)
             if self.stage_times is None:
                 draw_triangles(*arguments)
@@ -290,6 +323,25 @@ class Context(StrictAttributes):
             raise Error(f"render: {error}") from None
         finally:
             fbo._written()
+
+
+_NO_DEPTH_CLAMP = (np.float32(0.0), np.float32(1.0))
+
+
+def _depth_range(clamp_range):
+    """glDepthRange as Mesa stores it: each end saturated to [0, 1] in double, kept as a float32
+    (main/viewport.c); (0, 1) without moderngl's depth_clamp_range."""
+    if clamp_range is None:
+        return (0.0, 1.0)
+    return tuple(float(np.float32(min(max(v, 0.0), 1.0))) for v in clamp_range)
+
+
+def _depth_bounds(viewport_box, depth_range):
+    """The depth clamp's ends: translate_z -/+ scale_z in float32, sorted (util_viewport_zmin_zmax), which
+    is not always (near, far) (notes/llvmpipe-depth-state.md section 4)."""
+    scale, translate = viewport_transform_constants(tuple(viewport_box), depth_range)
+    ends = translate[2] - scale[2], translate[2] + scale[2]
+    return min(ends), max(ends)
 
 
 def _pixel_box(scissor, size):

@@ -76,14 +76,14 @@ class VertexArray(StrictAttributes):
         counts = [b.buffer.size // b.format.stride for b in self._bindings.values() if b.format.divisor == 0]
         return min(counts) if counts else 0
 
-    def _plan(self, mode, vertices, first, instances):
+    def _plan(self, mode, vertices, first, instances, first_provoking):
         """The draw's plan (draw.DrawPlan), kept while the buffers and the arguments stay the same."""
-        key = (mode, vertices, first, instances, tuple((b.version, b.size) for b in self._buffers))
+        key = (mode, vertices, first, instances, first_provoking, tuple((b.version, b.size) for b in self._buffers))
         if self._cached_plan is None or self._cached_plan[0] != key:
             index_data = self.index_buffer.data if self.index_buffer is not None else None
             sequence = vertex_sequence(index_data, self.index_element_size, first, vertices)
             plan = DrawPlan(self.program._linked, self._bindings, sequence, mode, instances,
-                            index_data is not None, self.index_element_size)
+                            index_data is not None, self.index_element_size, first_provoking)
             self._cached_plan = (key, plan)
         return self._cached_plan[1]
 

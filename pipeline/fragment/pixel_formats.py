@@ -50,14 +50,19 @@ def clear_rgba8(red, green, blue, alpha):
 
 
 @kernel
-def to_z24(z):
-    """lp_bld_depth.c: z clamped to [0, 1], then round_half_even(float32(z * 0xffffff)). The clamp is
-    lp_build_clamp, min(z, 1) then max(z, 0), as x86 minps/maxps: a NaN z becomes 1 (minps returns its
-    second operand when the first is NaN)."""
+def to_z24(z, low, high):
+    """lp_bld_depth.c: z clamped to [0, 1], then to the depth clamp's [low, high] ([0, 1] without it;
+    lp_state_fs.c lp_build_depth_clamp), then round_half_even(float32(z * 0xffffff)). Each clamp is
+    lp_build_clamp, min then max, as x86 minps/maxps: a NaN z becomes 1 (minps returns its second operand
+    when the first is NaN)."""
     if not z < _ONE:
         z = _ONE
     if z < _ZERO:
         z = _ZERO
+    if not z < high:
+        z = high
+    if z < low:
+        z = low
     return np.uint32(np.rint(z * _DEPTH_MAX_F))
 
 

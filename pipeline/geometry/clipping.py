@@ -1,7 +1,8 @@
 """Clipping in clip space against the six homogeneous planes (Sutherland-Hodgman), as Mesa's draw module
 does it (auxiliary/draw/draw_pipe_clip.c, do_clip_tri): only against the planes some vertex is outside of,
 one plane at a time, the new vertex interpolated from whichever end is nearer the plane, the polygon fanned
-back into triangles (p[i-1], p[i], p[0]) with the provoking vertex's flat varyings on p[0].
+back into triangles (p[i-1], p[i], p[0]), or (p[0], p[i-1], p[i]) under the first-vertex convention, with the
+provoking vertex's flat varyings on p[0] (draw_pipe_clip.c emit_poly).
 
 Input and output are plain arrays: clip positions (V, 4), window coordinates (V, 4), varyings (V, K),
 triangles (T, 3). Output vertices are the input ones followed by the clipper's new ones, whose window
@@ -15,6 +16,7 @@ from .viewport import window_of_clipped_vertex
 MAX_POLYGON = 3 + 6  # each plane adds at most one vertex to a convex polygon
 
 # Planes as (a, b, c, d): inside iff a*x + b*y + c*z + d*w >= 0, in Mesa's order (bit i of the outcode).
+ALL_PLANES, XY_PLANES = 0b111111, 0b001111  # outcode bits; GL_DEPTH_CLAMP drops near and far (draw_context.c)
 PLANES = np.array([[-1, 0, 0, 1], [1, 0, 0, 1], [0, -1, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1], [0, 0, -1, 1]],
                   dtype=np.float32)
 
@@ -150,7 +152,8 @@ def through_pipeline(codes, fetched_slots, fetched_starts, segment_of_triangle, 
 
 
 @kernel
-def clip_triangles(positions, window, varyings, triangles, codes, through_pipeline, modes, scale, translate):
+def clip_triangles(positions, window, varyings, triangles, codes, through_pipeline, modes, scale, translate,
+                   first_provoking):
     """Clip every triangle (`codes`: the vertices' outcodes; `window`: their window coordinates). Returns
     (positions, window, varyings, triangles, through_pipeline) of the clipped draw, the clipper's new
     vertices given window coordinates as Mesa's C code computes them; through_pipeline marks the triangles
@@ -209,15 +212,17 @@ def clip_triangles(positions, window, varyings, triangles, codes, through_pipeli
         n = clip_polygon(poly, origin, 3, mask, scratch, scratch_origin, modes)
         if n < 3:
             continue
-        # Flat varyings come from the provoking (last) vertex; Mesa copies them onto p[0], duplicating it
-        # when p[0] is some other input vertex (the copy keeps that vertex's window position).
+        # Flat varyings come from the provoking vertex (the triangle's first or last); Mesa copies them onto
+        # p[0], duplicating it when p[0] is some other input vertex (the copy keeps that vertex's window
+        # position).
+        provoking = a if first_provoking else c
         has_flat = False
         for col in range(n_varyings):
             if modes[col] == FLAT:
                 has_flat = True
-                poly[0, 4 + col] = varyings[c, col]
+                poly[0, 4 + col] = varyings[provoking, col]
         for i in range(n):
-            if origin[i] >= 0 and not (i == 0 and has_flat and origin[0] != c):
+            if origin[i] >= 0 and not (i == 0 and has_flat and origin[0] != provoking):
                 indices[i] = origin[i]
                 continue
             for col in range(4):
@@ -231,10 +236,11 @@ def clip_triangles(positions, window, varyings, triangles, codes, through_pipeli
                 out_window[n_out_vertices] = window[origin[i]]
             indices[i] = n_out_vertices
             n_out_vertices += 1
-        for i in range(2, n):
-            out_triangles[n_out, 0] = indices[i - 1]
-            out_triangles[n_out, 1] = indices[i]
-            out_triangles[n_out, 2] = indices[0]
+        for i in range(2, n):  # p[0] is every fan triangle's provoking vertex
+            first = 1 if first_provoking else 0
+            out_triangles[n_out, first] = indices[i - 1]
+            out_triangles[n_out, first + 1] = indices[i]
+            out_triangles[n_out, 2 - 2 * first] = indices[0]
             out_through_pipeline[n_out] = True
             n_out += 1
     return (out_positions[:n_out_vertices], out_window[:n_out_vertices], out_varyings[:n_out_vertices],

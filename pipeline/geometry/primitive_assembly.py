@@ -1,6 +1,7 @@
 """Primitive assembly: turn a draw's vertex sequence into triangles, as index triples into the shaded
-vertices. The vertex order of every triangle is llvmpipe's (lp_setup_vbuf.c, last-vertex provoking), which
-matters for exactness: setup builds its plane equations from v0, v1, v2 in this order."""
+vertices. The vertex order of every triangle is llvmpipe's (lp_setup_vbuf.c, under either provoking-vertex
+convention: notes/llvmpipe-depth-state.md section 3), which matters for exactness: setup builds its plane
+equations from v0, v1, v2 in this order, and the provoking vertex is v2 (last) or v0 (first)."""
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,16 +15,22 @@ def triangle_count(mode: int, count: int) -> int:
     return count // 3 if mode == TRIANGLES else max(count - 2, 0)
 
 
-def triangle_order(mode: int, count: int, first: int = 0, last: int | None = None) -> np.ndarray:
-    """(T, 3) positions in the vertex sequence 0..count-1 of triangles first..last-1 of one instance."""
+def triangle_order(mode: int, count: int, first: int = 0, last: int | None = None,
+                   first_provoking: bool = False) -> np.ndarray:
+    """(T, 3) positions in the vertex sequence 0..count-1 of triangles first..last-1 of one instance, as
+    llvmpipe's setup receives them under the last-vertex convention or (first_provoking) the first."""
     last = triangle_count(mode, count) if last is None else last
     k = np.arange(first, last, dtype=np.int64)
     if mode == TRIANGLES:
         return (3 * k[:, None] + np.arange(3)).reshape(-1, 3)
     if mode == TRIANGLE_STRIP:
-        odd = k & 1  # odd triangles swap their first two vertices, keeping the last one provoking
+        odd = k & 1  # odd triangles swap two vertices, keeping the provoking one (GL: k + 2, or k) in place
+        if first_provoking:
+            return np.stack([k, k + 1 + odd, k + 2 - odd], axis=1)
         return np.stack([k + odd, k + 1 - odd, k + 2], axis=1)
-    if mode == TRIANGLE_FAN:
+    if mode == TRIANGLE_FAN:  # GL's provoking vertex: k + 2 (last) or k + 1 (first)
+        if first_provoking:
+            return np.stack([k + 1, k + 2, np.zeros_like(k)], axis=1)
         return np.stack([np.zeros_like(k), k + 1, k + 2], axis=1)
     raise ValueError(f"primitive mode {mode} is not a triangle mode (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)")
 

@@ -78,9 +78,14 @@ def run_fragment_part(part_index, {parameters}):
             front_facing = is_front_facing(area, front_is_ccw)
             if is_culled(front_facing, cull_mode):
                 continue
-            if area < 0:  # llvmpipe sets up (v1, v0, v2), keeping the last (provoking) vertex
-                i0, i1 = i1, i0
-                sx0, sy0, sx1, sy1 = sx1, sy1, sx0, sy0
+            if area < 0:  # llvmpipe sets up (v1, v0, v2), or (v0, v2, v1) under the first-vertex convention,
+                if first_provoking:  # keeping the provoking vertex in place (lp_setup_tri.c triangle_both)
+                    i1, i2 = i2, i1
+                    sx1, sy1, sx2, sy2 = sx2, sy2, sx1, sy1
+                else:
+                    i0, i1 = i1, i0
+                    sx0, sy0, sx1, sy1 = sx1, sy1, sx0, sy0
+            provoking = i0 if first_provoking else i2
             c0, dcdx0, dcdy0 = edge_setup(sx0, sy0, sx1, sy1)
             c1, dcdx1, dcdy1 = edge_setup(sx1, sy1, sx2, sy2)
             c2, dcdx2, dcdy2 = edge_setup(sx2, sy2, sx0, sy0)
@@ -133,7 +138,7 @@ ROWS = check_template('''
                         if polygon_offset:
                             z = z + z_offset
                         span_z[i] = z
-                        span_z24[i] = to_z24(z)
+                        span_z24[i] = to_z24(z, depth_low, depth_high)
                         inverse_w = evaluate(w_a0, w_dadx, w_dady, fx, fy)
                         span_inverse_w[i] = inverse_w
                         w = one / inverse_w
@@ -237,7 +242,7 @@ def _plane_code(program):
         span, value = component_name("span", k), component_name("value", k)
         if mode == FLAT:
             code["defaults"].append(f"            {a0} = zero")
-            code["setup"].append(f"                        {a0} = varyings[i2, {k}]")
+            code["setup"].append(f"                        {a0} = varyings[provoking, {k}]")
             code["varying_loads"].append(f"                        {value} = {a0}")
             continue
         code["defaults"].append(f"            {a0} = {dadx} = {dady} = zero")
@@ -300,7 +305,7 @@ def _quad_lanes(program, code):
                   f"{pad}{name}_z = evaluate(z_a0, z_dadx, z_dady, {name}_x, {name}_y)",
                   f"{pad}if polygon_offset:",
                   f"{pad}    {name}_z = {name}_z + z_offset",
-                  f"{pad}{name}_z24 = to_z24({name}_z)",
+                  f"{pad}{name}_z24 = to_z24({name}_z, depth_low, depth_high)",
                   f"{pad}{name}_inverse_w = evaluate(w_a0, w_dadx, w_dady, {name}_x, {name}_y)",
                   f"{pad}{name}_w = one / {name}_inverse_w",
                   f"{pad}keep{lane} = {first} <= {x} <= {last} and (not depth_test or passes(depth_function, "

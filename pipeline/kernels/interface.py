@@ -112,11 +112,13 @@ def vertex_kernel(program):
     parameters += uniform_parameters(shader)
     parameters += [Parameter("scale", array(np.float32), "scale"),
                    Parameter("translate", array(np.float32), "translate"),
+                   Parameter("clip_planes", INT, "clip_planes"),
                    Parameter("out_positions", array(np.float32), "out.positions"),
                    Parameter("out_varyings", array(np.float32), "out.varyings"),
                    Parameter("out_window", array(np.float32, 2), "out.window"),
                    Parameter("out_codes", array(np.int32), "out.codes")]
-    return KernelInterface("run_vertex_shader", ["batch", "attributes", "uniforms", "scale", "translate", "out"],
+    return KernelInterface("run_vertex_shader", ["batch", "attributes", "uniforms", "scale", "translate",
+                                                 "clip_planes", "out"],
                            parameters)
 
 
@@ -141,6 +143,9 @@ def fragment_kernel(program):
                    Parameter("polygon_offset", BOOL, "state.polygon_offset"),
                    Parameter("offset_units", FLOAT, "state.offset_units"),
                    Parameter("offset_factor", FLOAT, "state.offset_factor"),
+                   Parameter("depth_low", FLOAT, "state.depth_bounds[0]"),
+                   Parameter("depth_high", FLOAT, "state.depth_bounds[1]"),
+                   Parameter("first_provoking", BOOL, "state.first_provoking"),
                    Parameter("n_threads", INT, "n_threads")]
     return KernelInterface("run_fragment_stage", ["triangles", "through_pipeline", "window", "varyings", "uniforms",
                                                   "color", "depth", "state", "n_threads"], parameters)

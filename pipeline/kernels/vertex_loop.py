@@ -21,7 +21,7 @@ def run_vertex_shader({parameters}):
         {results} = vertex_shader({shader_arguments})
 {varying_stores}
         store_vec4(out_positions, s * 4, p)
-        code = outcode(p.x, p.y, p.z, p.w)
+        code = outcode(p.x, p.y, p.z, p.w) & clip_planes  # no near and far planes under depth clamp
         out_codes[s] = code
         outside |= code
         window_of_shaded_vertex(out_window, s, p.x, p.y, p.z, p.w, scale, translate)

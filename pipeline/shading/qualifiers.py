@@ -24,7 +24,8 @@ def smooth(type_):
 
 
 def flat(type_):
-    """The provoking (last) vertex's value, not interpolated."""
+    """The provoking vertex's value, not interpolated: the last vertex's, or the first's under
+    ctx.provoking_vertex = FIRST_VERTEX_CONVENTION."""
     return Qualified(type_, "flat")
 
 

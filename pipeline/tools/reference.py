@@ -122,4 +122,6 @@ def reset_state(ctx) -> None:
     ctx.point_size = 1.0
     ctx.line_width = 1.0
     ctx.polygon_offset = (0.0, 0.0)
+    ctx.provoking_vertex = moderngl.LAST_VERTEX_CONVENTION
+    ctx.depth_clamp_range = None
     ctx.clear_samplers()                     # sampler objects left on units would override textures' state

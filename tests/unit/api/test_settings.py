@@ -16,14 +16,25 @@ def ctx():
     return ctx
 
 
-@pytest.mark.parametrize("name, value", [("wireframe", True), ("depth_clamp_range", (0.0, 1.0)),
-                                         ("provoking_vertex", constants.FIRST_VERTEX_CONVENTION)])
+@pytest.mark.parametrize("name, value", [("wireframe", True)])
 def test_a_setting_not_drawn_yet_takes_its_default_and_refuses_the_rest(ctx, name, value):
     default = getattr(ctx, name)
     setattr(ctx, name, default)
     with pytest.raises(pipeline.Error, match=f"{name} = .*not supported by the emulator yet"):
         setattr(ctx, name, value)
     assert getattr(ctx, name) == default
+
+
+def test_provoking_vertex_and_depth_clamp_take_moderngls_values(ctx):
+    assert ctx.provoking_vertex == constants.LAST_VERTEX_CONVENTION and ctx.depth_clamp_range is None
+    ctx.provoking_vertex = constants.FIRST_VERTEX_CONVENTION
+    assert ctx.provoking_vertex == constants.FIRST_VERTEX_CONVENTION
+    with pytest.raises(pipeline.Error, match="provoking_vertex must be FIRST_VERTEX_CONVENTION or"):
+        ctx.provoking_vertex = 1
+    ctx.depth_clamp_range = (0.25, 0.75)
+    assert ctx.depth_clamp_range == (0.25, 0.75)
+    with pytest.raises(pipeline.Error, match="depth_clamp_range: give None or"):
+        ctx.depth_clamp_range = 0.5
 
 
 def test_blend_state_takes_gl_factors_and_equations_and_unknown_flags_are_refused(ctx):

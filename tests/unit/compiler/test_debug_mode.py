@@ -59,7 +59,8 @@ def test_debug_mode_calls_the_users_function(monkeypatch):
                                   "struct_uniforms", "relational", "int_varyings", "integer_vectors", "denormals", "constant_folds", "through_locals", "module_constants",
                                   "texture_lookups", "texture_levels", "integer_textures", "derivatives",
                                   "texture_minification", "texture_gradients", "vertex_textures", "cube_maps", "texture_arrays",
-                                  "volume_textures", "shadow_lookups", "texture_offsets", "blending", "scissor", "polygon_offset"])
+                                  "volume_textures", "shadow_lookups", "texture_offsets", "blending", "scissor", "polygon_offset",
+                                  "provoking_vertex", "depth_clamp"])
 def test_debug_mode_draws_scenes_as_compiled(name):
     """Scenes whose bytes are llvmpipe's when compiled (tests/conformance/test_scenes.py) draw the same in
     debug mode: sums grouped as Mesa groups them (compiler/reassociate.py), interpolation in float32."""

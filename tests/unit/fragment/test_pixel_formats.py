@@ -6,13 +6,19 @@ from pipeline.fragment import pixel_formats
 f32 = np.float32
 
 
+WHOLE_RANGE = (f32(0.0), f32(1.0))
+
+
 def test_z24_conversion():
-    assert pixel_formats.to_z24(f32(0.0)) == 0
-    assert pixel_formats.to_z24(f32(1.0)) == 0xFFFFFF
-    assert pixel_formats.to_z24(f32(0.5)) == 8388608      # 8388607.5 rounds to even
-    assert pixel_formats.to_z24(f32(-3.0)) == 0 and pixel_formats.to_z24(f32(7.0)) == 0xFFFFFF
-    assert pixel_formats.to_z24(f32("nan")) == 0xFFFFFF  # x86 minps(NaN, 1) is 1 (lp_build_clamp)
+    assert pixel_formats.to_z24(f32(0.0), *WHOLE_RANGE) == 0
+    assert pixel_formats.to_z24(f32(1.0), *WHOLE_RANGE) == 0xFFFFFF
+    assert pixel_formats.to_z24(f32(0.5), *WHOLE_RANGE) == 8388608      # 8388607.5 rounds to even
+    assert pixel_formats.to_z24(f32(-3.0), *WHOLE_RANGE) == 0 and pixel_formats.to_z24(f32(7.0), *WHOLE_RANGE) == 0xFFFFFF
+    assert pixel_formats.to_z24(f32("nan"), *WHOLE_RANGE) == 0xFFFFFF  # x86 minps(NaN, 1) is 1 (lp_build_clamp)
     assert pixel_formats.clear_z24(0.5) == 8388608
+    # the depth clamp's ends bound z after [0, 1]: float32(0.9) * 0xffffff is 15099493 once rounded to float32
+    assert pixel_formats.to_z24(f32(0.95), f32(0.25), f32(0.9)) == 15099493
+    assert pixel_formats.to_z24(f32(-1.0), f32(0.25), f32(0.9)) == round(f32(0.25) * f32(0xFFFFFF))
 
 
 def test_unorm8_rounding():

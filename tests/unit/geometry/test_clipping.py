@@ -12,7 +12,7 @@ def clip(positions, varyings, triangles):
     triangles = np.asarray(triangles, np.int32)
     window = viewport.to_window(positions, np.zeros(len(positions), np.bool_), *VIEW)
     return clipping.clip_triangles(positions, window, varyings, triangles, clipping.outcodes(positions),
-                                   np.zeros(len(triangles), np.bool_), np.zeros(varyings.shape[1], np.int8), *VIEW)
+                                   np.zeros(len(triangles), np.bool_), np.zeros(varyings.shape[1], np.int8), *VIEW, False)
 
 
 def test_clip_triangle_against_right_plane():
