@@ -9,6 +9,15 @@ def test_strip_keeps_last_vertex_provoking():
     assert order.tolist() == [[0, 1, 2], [2, 1, 3], [2, 3, 4]]
 
 
+def test_first_vertex_convention_keeps_the_first_provoking():
+    """GL's provoking vertices (strip k, fan k + 1) as llvmpipe's setup receives them: v0
+    (notes/llvmpipe-depth-state.md section 3)."""
+    strip = primitive_assembly.triangle_order(primitive_assembly.TRIANGLE_STRIP, 5, first_provoking=True)
+    assert strip.tolist() == [[0, 1, 2], [1, 3, 2], [2, 3, 4]]
+    fan = primitive_assembly.triangle_order(primitive_assembly.TRIANGLE_FAN, 5, first_provoking=True)
+    assert fan.tolist() == [[1, 2, 0], [2, 3, 0], [3, 4, 0]]
+
+
 def test_fan_and_list():
     assert primitive_assembly.triangle_order(primitive_assembly.TRIANGLE_FAN, 5).tolist() == [[0, 1, 2], [0, 2, 3],
                                                                                             [0, 3, 4]]
