@@ -68,7 +68,8 @@ class DrawPlan:
     a time, so memory does not grow with the draw; a draw of up to KEPT_PLAN_TRIANGLES keeps them, so that
     redrawing it is cheap."""
 
-    def __init__(self, program, bindings, sequence, mode, instances, indexed, element_size, first_provoking=False):
+    def __init__(self, program, bindings, sequence, mode, instances, indexed, element_size, first_provoking=False,
+                 first=0):
         self.sequence, self.mode, self.first_provoking = sequence, mode, first_provoking
         self.n_triangles = primitive_assembly.triangle_count(mode, len(sequence))
         self.attributes, self.ranges, self._kept = [], [], []
@@ -78,7 +79,7 @@ class DrawPlan:
         self.segments = primitive_assembly.segments(mode, sequence, indexed, element_size, per_instance)
         whole_range = self.segments.whole_range
         largest = int(sequence.max()) if whole_range is None else whole_range[1]
-        self.attributes = fetch_attributes(program, bindings, largest, instances)
+        self.attributes = fetch_attributes(program, bindings, largest, instances, sequence if indexed else None, first)
         self.ranges = list(_batches(self.segments, self.n_triangles, instances))
         if self.n_triangles * instances <= KEPT_PLAN_TRIANGLES:
             self._kept = [self._batch(*batch_range) for batch_range in self.ranges]
@@ -110,27 +111,28 @@ class DrawPlan:
                      first_instance=first_instance, instances=n_instances)
 
 
-def draw_triangles(kernels, plan, uniforms, color, depth, state):
-    """Draw the planned triangles into the colour and depth arrays. `kernels` maps a fragment-loop variant
-    to the program's CompiledProgram (only DRAW is used here), `uniforms` is (vertex, fragment) tuples of the
-    uniform arrays in the shaders' order. The framebuffer is written in draw order whatever the batching,
+def draw_triangles(kernels, plan, uniforms, colors, size, depth, state):
+    """Draw the planned triangles into the colour arrays (one per attachment, as its format's RenderTarget
+    writes it) and the depth array of a framebuffer of `size`. `kernels` maps a fragment-loop variant to the
+    program's CompiledProgram for these attachments (only DRAW is used here), `uniforms` is (vertex,
+    fragment) tuples of the uniform arrays in the shaders' order. The framebuffer is written in draw order whatever the batching,
     so the result does not depend on it. A draw of several batches that fails part way (an error, Ctrl-C)
     restores the framebuffer it was drawing into."""
     compiled = kernels[fragment_loop.DRAW]
     n_threads = 1 if compiled.debug else threads()
-    with _restored_on_failure(plan, compiled, color, depth):
+    with _restored_on_failure(plan, compiled, colors, depth):
         for batch in plan:
             triangles, through_pipeline, window, varyings = _geometry(compiled, plan, uniforms[0], batch, state)
             compiled.call_fragment_kernel(compiled.run_fragment_stage, triangles, through_pipeline, window,
-                                          varyings, uniforms[1], color, depth, state, n_threads)
+                                          varyings, uniforms[1], colors, size, depth, state, n_threads)
 
 
-def draw_triangles_timed(kernels, plan, uniforms, color, depth, state, stage_times):
+def draw_triangles_timed(kernels, plan, uniforms, colors, size, depth, state, stage_times):
     """draw_triangles, adding each stage's seconds to stage_times (STAGES). The fused raster-and-fragment
     loop is timed by running its variants that stop after each stage, then the drawing one."""
     compiled = kernels[fragment_loop.DRAW]
     n_threads = 1 if compiled.debug else threads()
-    with _restored_on_failure(plan, compiled, color, depth):
+    with _restored_on_failure(plan, compiled, colors, depth):
         for batch in plan:
             start = time.perf_counter()
             outputs, outside = _vertex_stage(compiled, plan, uniforms[0], batch, state)
@@ -143,7 +145,7 @@ def draw_triangles_timed(kernels, plan, uniforms, color, depth, state, stage_tim
                 variant = kernels[stage]
                 start = time.perf_counter()
                 variant.call_fragment_kernel(variant.run_fragment_stage, triangles, through_pipeline, window,
-                                             varyings, uniforms[1], color, depth, state, n_threads)
+                                             varyings, uniforms[1], colors, size, depth, state, n_threads)
                 cumulative.append(time.perf_counter() - start)
             for stage, before, after in zip(fragment_loop.STAGES, [0.0] + cumulative, cumulative):
                 _add(stage_times, stage, max(after - before, 0.0))
@@ -157,15 +159,17 @@ def _add(stage_times, stage, seconds):
 
 
 @contextmanager
-def _restored_on_failure(plan, compiled, color, depth):
+def _restored_on_failure(plan, compiled, colors, depth):
     """Keeps a copy of the framebuffer while a draw of several batches (or a debug draw) runs, and puts it
     back if the draw fails part way."""
-    saved = (color.copy(), depth.copy()) if len(plan) > 1 or compiled.debug else None
+    arrays = (*colors, depth)
+    saved = [a.copy() for a in arrays] if len(plan) > 1 or compiled.debug else None
     try:
         yield
     except BaseException:
         if saved is not None:
-            color[...], depth[...] = saved
+            for array, copy in zip(arrays, saved):
+                array[...] = copy
         raise
 
 

@@ -1,8 +1,8 @@
 """The fixed-function state of a draw, in one place. SwiftShader's rule (PixelProcessor::State): a field
 whose value needs different kernel code is part of the compiled kernel's key, and is marked so here; every
 other field is a run-time argument of the stage loops (kernels.interface passes them from this object).
-Today every field is a run-time argument (blending too: its factors are data); pixel formats and MSAA will
-add key fields."""
+Every field here is a run-time argument (blending too: its factors are data); the colour attachments'
+formats are the loop's key (fragment/render_targets.py), and MSAA will add key fields."""
 from dataclasses import dataclass, field, fields
 
 import numpy as np
@@ -34,7 +34,7 @@ class PipelineState:
     offset_units: np.float32 = run_time()   # raster.interpolation.depth_offset_units of the units
     offset_factor: np.float32 = run_time()
     scissor: np.ndarray = run_time()        # the pixels that may be written: (x0, y0, x1, y1), ends excluded
-    color_write_mask: np.uint32 = run_time()  # fragment.output_merge.write_mask of the colour mask
+    color_write_masks: np.ndarray = run_time()  # per colour attachment, output_merge.write_mask of its colour mask
     blending: bool = run_time()             # BLEND enabled (and a colour attachment to blend into)
     blend_state: np.ndarray = run_time()    # fragment.blending.blend_state: factors, equations, blend colour
 

@@ -5,6 +5,7 @@ from ..draw import draw_triangles, draw_triangles_timed
 from ..fragment import blending, depth_test, output_merge
 from ..geometry import clipping, culling
 from ..geometry.viewport import viewport_transform_constants
+from ..shading.types import component_type
 from ..raster import interpolation
 from ..geometry.vertex_fetch import DrawError
 from ..state import PipelineState
@@ -14,7 +15,8 @@ from .constants import BLEND, CULL_FACE, DEPTH_TEST, MAX_TEXTURE_UNITS, NOTHING,
 from .depth_texture import DepthTexture
 from .depth_texture_cube import DepthTextureCube
 from .errors import Error
-from .framebuffer import Framebuffer
+from .framebuffer import MAX_COLOR_ATTACHMENTS, Framebuffer
+from .framebuffer import blit as framebuffer_blit
 from .program import Program
 from .renderbuffer import Renderbuffer
 from .sampler import Sampler
@@ -42,7 +44,7 @@ class Context(StrictAttributes):
         self.debug = debug
         self.stage_times = {} if stage_timing else None   # seconds per draw.STAGES, summed over the draws
         self.fbo = None
-        self._active_color_mask = (True, True, True, True)  # see Framebuffer.use and clear
+        self._color_masks = [(True,) * 4] * MAX_COLOR_ATTACHMENTS  # GL's, per draw buffer: see Framebuffer.use
         self._flags = NOTHING
         self.cull_face = "back"
         self.front_face = "ccw"
@@ -263,6 +265,35 @@ class Context(StrictAttributes):
         for unit in [u for u, s in self._samplers.items() if s is sampler]:
             del self._samplers[unit]
 
+    def copy_framebuffer(self, dst, src):
+        """moderngl's: each colour attachment of src into dst's of the same index (glBlitFramebuffer, NEAREST,
+        COLOR | DEPTH) over the lower-left region the two share, unscaled; the depth too where both have one. A
+        Texture dst receives src's first attachment (it must have src's size and be an 'f1' texture, which
+        glCopyTexImage2D makes every destination)."""
+        if not isinstance(src, Framebuffer):
+            raise Error("copy_framebuffer: the src must be a Framebuffer")
+        if isinstance(dst, Texture):
+            if dst.dtype != "f1" or dst.size != src.size or not src.color_attachments:
+                raise Error("copy_framebuffer: into a Texture the emulator copies only a framebuffer's first colour "
+                            "attachment of the same size into an 'f1' texture (glCopyTexImage2D re-specifies "
+                            f"the texture as 8-bit UNORM); got a {dst.components}-component {dst.dtype!r} "
+                            f"texture of size {dst.size} and a framebuffer of size {src.size}")
+            framebuffer_blit(src.color_attachments[0], dst, *src.size)
+            dst._changed()
+            dst._touched()
+            return
+        if not isinstance(dst, Framebuffer):
+            raise Error("copy_framebuffer: the dst must be a Framebuffer or Texture")
+        if len(dst.color_attachments) != len(src.color_attachments):
+            raise Error("copy_framebuffer: destination and source framebuffers have different number of color "
+                        "attachments!")
+        width, height = min(src.width, dst.width), min(src.height, dst.height)
+        for source, destination in zip(src.color_attachments, dst.color_attachments):
+            framebuffer_blit(source, destination, width, height)
+        if src.depth_attachment is not None and dst.depth_attachment is not None:
+            dst.depth_attachment.array[:height, :width] = src.depth_attachment.array[:height, :width]
+        dst._written()
+
     def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, *, viewport=None, color=None):
         self.fbo.clear(red, green, blue, alpha, depth, viewport=viewport, color=color)
 
@@ -298,8 +329,8 @@ class Context(StrictAttributes):
             depth_test=bool(self._flags & DEPTH_TEST) and has_depth,
             depth_function=depth_test.FUNCTIONS[self._depth_func],
             depth_write=bool(fbo.depth_mask),
-            color_write_mask=output_merge.write_mask(self._active_color_mask) if fbo.color_attachments else
-            np.uint32(0),
+            color_write_masks=np.array([output_merge.write_mask(mask)
+                                        for mask in self._color_masks[:len(fbo.color_attachments)]], np.uint32),
             polygon_offset=self._polygon_offset != (0.0, 0.0),
             offset_units=interpolation.depth_offset_units(self._polygon_offset[1]),
             offset_factor=np.float32(self._polygon_offset[0]),
@@ -307,14 +338,14 @@ class Context(StrictAttributes):
             blending=bool(self._flags & BLEND) and bool(fbo.color_attachments),
             blend_state=blending.blend_state(self._blend_func, self._blend_equation))
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
-        # a depth-only framebuffer (a shadow map's): a colour buffer that the zero mask leaves unwritten
-        color = fbo.color_attachments[0].packed if fbo.color_attachments else \
-            np.zeros((fbo.height, fbo.width), np.uint32)
+        layout = fbo.layout
+        colors = tuple(target.kernel_view(a.array) for target, a in zip(layout, fbo.color_attachments))
         program = vao.program
+        _check_outputs(program, layout, state)
         try:
             plan = vao._plan(mode, vertices, first, instances, state.first_provoking)
-            arguments = (program._kernels, plan, program._draw_uniforms(),
-                         color, depth, state)
+            arguments = (program._kernels_for(layout), plan, program._draw_uniforms(), colors, fbo.size, depth,
+                         state)
             if self.stage_times is None:
                 draw_triangles(*arguments)
             else:
@@ -342,6 +373,27 @@ def _depth_bounds(viewport_box, depth_range):
     scale, translate = viewport_transform_constants(tuple(viewport_box), depth_range)
     ends = translate[2] - scale[2], translate[2] + scale[2]
     return min(ends), max(ends)
+
+
+def _check_outputs(program, layout, state):
+    """The fragment shader's outputs fit the framebuffer's attachments: an output's kind (float, int, uint)
+    is its attachment's (GL leaves a mismatch undefined), every attachment that may be written has an output
+    (GL leaves it undefined: llvmpipe writes stack garbage), and blending is drawn as llvmpipe draws it."""
+    outputs = program._linked.fragment.colours
+    for i, target in enumerate(layout):
+        if i >= len(outputs):
+            if state.color_write_masks[i]:
+                raise Error(f"render: colour attachment {i} ({target}) has no fragment shader output at location {i} "
+                            f"(the shader writes {', '.join(v.name for v in outputs)}); GL leaves it undefined. "
+                            f"Give the shader an output for it, or turn its colour mask off")
+            continue
+        kind = component_type(outputs[i].type)
+        if kind != target.output_kind:
+            raise Error(f"render: output {outputs[i].name!r} is {outputs[i].type}, but colour attachment {i} is "
+                        f"{target}: it takes a {target.output_kind} output (GL leaves a mismatch undefined)")
+        if state.blending and target.output_kind == "float" and not target.blends:
+            raise Error(f"render: blending into colour attachment {i}, {target}, is not supported by the emulator "
+                        "yet (RGBA8 and RGBA32F are)")
 
 
 def _pixel_box(scissor, size):

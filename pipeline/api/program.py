@@ -6,6 +6,7 @@ from ..compiler.kernel_module import compile_program
 from ..shading.types import array_parts, component_type, size
 from ..compiler import quads
 from ..compiler.link import link
+from ..fragment.render_targets import RGBA8
 from ..kernels import fragment_loop
 from ..sampling import texture_state
 from ..sampling.binding import UnitBindings
@@ -106,10 +107,10 @@ class Program(StrictAttributes):
         self.ctx = ctx
         self.extra = None
         linked = link(vertex_shader, fragment_shader)
-        # the drawing loops, and with ctx.stage_times the loop variants that time the fused stages
-        variants = fragment_loop.STAGES if ctx.stage_times is not None else (fragment_loop.DRAW,)
-        self._kernels = {variant: compile_program(linked, debug=ctx.debug, variant=variant) for variant in variants}
         self._linked = linked
+        self._compiled = {}       # colour attachment formats -> {fragment-loop variant: CompiledProgram}
+        # compiled now for RGBA8 attachments, so that the shaders' errors are reported here, as GL links
+        self._kernels = self._kernels_for((RGBA8,) * len(linked.fragment.colours))
         self._uniform_storage = {name: np.zeros(v.size, np.int32 if v.is_integer else np.float32)
                                  for name, v in linked.uniforms.items()}
         # what the stage loops take: each shader's uniform arrays, in its order (kernels.interface)
@@ -130,6 +131,17 @@ class Program(StrictAttributes):
         self._attributes = {v.name: v for v in linked.vertex.attributes}
         for location, v in enumerate(linked.vertex.attributes):
             self._members[v.name] = Attribute(v.name, v, location)
+
+    def _kernels_for(self, layout):
+        """The drawing loop into colour attachments of the formats `layout` (a tuple of RenderTarget), and with
+        ctx.stage_times the loop variants that time the fused stages: compiled at the first draw into them."""
+        kernels = self._compiled.get(layout)
+        if kernels is None:
+            variants = fragment_loop.STAGES if self.ctx.stage_times is not None else (fragment_loop.DRAW,)
+            kernels = self._compiled[layout] = {
+                variant: compile_program(self._linked, debug=self.ctx.debug, variant=variant, layout=layout)
+                for variant in variants}
+        return kernels
 
     def _draw_uniforms(self):
         """What the stage loops take at a draw: each shader's uniform arrays, a sampler's replaced by the view of

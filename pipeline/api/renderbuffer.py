@@ -1,13 +1,16 @@
-"""moderngl.Renderbuffer: RGBA8 colour or Z24 depth storage."""
+"""moderngl.Renderbuffer: colour storage of any of moderngl's formats (1 to 4 components of a dtype), or Z24
+depth storage."""
 import numpy as np
 
+from ..fragment.render_targets import RenderTarget
+from ..sampling import texel_formats
 from .errors import Error
 from .strict import StrictAttributes
+from .texture_base import check_components
 
 
 class Renderbuffer(StrictAttributes):
-    _PUBLIC = ("ctx", "size", "width", "height", "components", "samples", "dtype", "depth", "array", "packed",
-               "extra")
+    _PUBLIC = ("ctx", "extra", "array")
 
     def __init__(self, ctx, size, components=4, samples=0, dtype="f1", depth=False):
         width, height = size
@@ -15,21 +18,32 @@ class Renderbuffer(StrictAttributes):
             raise Error(f"renderbuffer: size must not be negative, got {size}")
         if samples not in (0, 1):
             raise Error("renderbuffer: multisampling is not supported yet")
-        if not depth and (dtype != "f1" or components != 4):
-            raise Error("renderbuffer: only 4-component 'f1' (RGBA8) colour renderbuffers are supported")
         self.ctx = ctx
         self.extra = None
-        self.size = (int(width), int(height))
-        self.width, self.height = self.size
-        self.components = 1 if depth else components
-        self.samples = samples
-        self.dtype = dtype
-        self.depth = depth
+        self._size = (int(width), int(height))
+        self._samples = samples
+        self._depth = depth
         if depth:
+            self._components, self._dtype = 1, "f4"
             self.array = np.zeros((self.height, self.width), np.uint32)
         else:
-            self.array = np.zeros((self.height, self.width, 4), np.uint8)
-            self.packed = self.array.view(np.uint32).reshape(self.height, self.width)  # RGBA8 as uint32
+            check_components(components, "renderbuffer")
+            self._components, self._dtype = components, dtype
+            storage = texel_formats.texel_format(dtype, "renderbuffer").storage
+            self.array = np.zeros((self.height, self.width, components), storage)
+
+    size = property(lambda self: self._size)
+    width = property(lambda self: self._size[0])
+    height = property(lambda self: self._size[1])
+    components = property(lambda self: self._components)
+    samples = property(lambda self: self._samples)
+    dtype = property(lambda self: self._dtype)
+    depth = property(lambda self: self._depth)
+
+    @property
+    def render_target(self):
+        """Its format as the fragment loop writes it (a colour renderbuffer's)."""
+        return RenderTarget(self._dtype, self._components)
 
     def release(self):
         pass

@@ -1,6 +1,7 @@
 """moderngl.Texture: a 2D texture's levels, its sampling state, and use(location) to bind it to a unit."""
 import numpy as np
 
+from ..fragment.render_targets import RenderTarget
 from ..sampling import texel_formats
 from ..sampling import texture_state as ts
 from .errors import Error, as_bytes
@@ -11,8 +12,8 @@ from .texture_base import (TextureBase, anisotropy_property, check_alignment, ch
 class Texture(TextureBase):
     """A 2D texture (ctx.texture): row 0 of its data is GL's t = 0. Its state, as moderngl sets it: filter
     (LINEAR, LINEAR), or (NEAREST, NEAREST) for an integer dtype; repeat_x and repeat_y True (GL_REPEAT;
-    False is GL_CLAMP_TO_EDGE); swizzle 'RGBA'; no comparison; level 0 only until build_mipmaps. A 4-component
-    'f1' texture can be a framebuffer's colour attachment (array and packed view its level 0)."""
+    False is GL_CLAMP_TO_EDGE); swizzle 'RGBA'; no comparison; level 0 only until build_mipmaps. A
+    texture of any format can be a framebuffer's colour attachment (its level 0)."""
 
     _target = ts.TEXTURE_2D
     _what = "texture"
@@ -48,11 +49,9 @@ class Texture(TextureBase):
         return self._levels[0]
 
     @property
-    def packed(self):
-        """Level 0 of an RGBA8 texture as packed uint32 (height, width), R in the low byte, as the colour
-        renderbuffer's: the colour buffer a draw writes."""
-        level = self._levels[0]
-        return level.view(np.uint32).reshape(level.shape[:2])
+    def render_target(self):
+        """Its format as the fragment loop writes it, into level 0."""
+        return RenderTarget(self._dtype, self._components)
 
     # -- texels
     def _level_size(self, level):

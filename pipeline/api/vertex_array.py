@@ -19,7 +19,11 @@ class _Binding:
 
 
 class VertexArray(StrictAttributes):
-    _PUBLIC = ("ctx", "program", "index_buffer", "index_element_size", "mode", "instances", "extra")
+    _PUBLIC = ("ctx", "mode", "instances", "extra")
+    # read-only, as moderngl's (the kept draw plan depends on them)
+    program = property(lambda self: self._program)
+    index_buffer = property(lambda self: self._index_buffer)
+    index_element_size = property(lambda self: self._index_element_size)
 
     def __init__(self, ctx, program, content, index_buffer=None, index_element_size=4, mode=None):
         if not isinstance(program, Program):
@@ -30,9 +34,9 @@ class VertexArray(StrictAttributes):
             raise Error(f"vertex_array: index_buffer must be a Buffer, not {type(index_buffer).__name__}")
         self.ctx = ctx
         self.extra = None
-        self.program = program
-        self.index_buffer = index_buffer
-        self.index_element_size = index_element_size
+        self._program = program
+        self._index_buffer = index_buffer
+        self._index_element_size = index_element_size
         self.mode = TRIANGLES if mode is None else mode
         self.instances = 1
         self._cached_plan = None
@@ -83,7 +87,7 @@ class VertexArray(StrictAttributes):
             index_data = self.index_buffer.data if self.index_buffer is not None else None
             sequence = vertex_sequence(index_data, self.index_element_size, first, vertices)
             plan = DrawPlan(self.program._linked, self._bindings, sequence, mode, instances,
-                            index_data is not None, self.index_element_size, first_provoking)
+                            index_data is not None, self.index_element_size, first_provoking, first)
             self._cached_plan = (key, plan)
         return self._cached_plan[1]
 

@@ -18,6 +18,7 @@ from ..shading.types import array_parts
 from ..shading.qualifiers import discard
 from . import typecheck
 from .builtins import BY_OBJECT, is_reserved
+from .interface import DEFAULT_COLOUR
 from .errors import ShaderCompileError
 from .link import link
 
@@ -78,7 +79,9 @@ class _Stage:
             self.taken |= {n.id for n in ast.walk(function_types.tree) if isinstance(n, ast.Name)}
             self.taken |= {name for name, _ in function_types.parameters}
         self.taken |= {v.name for v in interface.outputs}
-        self.colour = self._fresh("frag_color") if interface.kind == "fragment" else None
+        self.taken |= {v.name for v in interface.colours}
+        # a lone output annotated by its type alone is the writer's to name; named outputs keep their names
+        self.colours = [self._fresh(v.name) if v.name == DEFAULT_COLOUR else v.name for v in interface.colours]
         self.helper_names = {}
         for helper in types.helpers:
             name = helper.function.__name__
@@ -113,8 +116,8 @@ class _Stage:
             lines.append(f"uniform {_declared(variable.type, variable.name)};")
         for variable in interface.outputs:
             lines.append(f"{_qualifier(variable.interpolation)}out {variable.type} {variable.name};")
-        if kind == "fragment":
-            lines.append(f"out {interface.colour_type} {self.colour};")
+        for location, (variable, name) in enumerate(zip(interface.colours, self.colours)):
+            lines.append(f"layout(location = {location}) out {variable.type} {name};")
         for helper in self.types.helpers:
             lines += ["", *_Function(self, helper).lines()]
         lines += ["", *_Function(self, self.types.shader).lines()]
@@ -168,7 +171,8 @@ class _Function:
                        and name not in stage.interface.builtins]
         for name in [*(n for n, _ in types.parameters), *types.variables]:
             is_global = self.kind != "helper" and name in parameters and name not in self.copied
-            clash = is_reserved(name) or (self.kind != "helper" and name in {v.name for v in stage.interface.outputs})
+            clash = is_reserved(name) or (self.kind != "helper" and name in {
+                v.name for v in stage.interface.outputs + stage.interface.colours})
             renamed = (clash and not is_global and name not in self.direct) or name in self.copied
             self.names[name] = stage._fresh(name) if renamed else name
         self.hoisted = [name for name, statement in types.variables.items()
@@ -330,10 +334,9 @@ class _Function:
     def return_statement(self, node, pad):
         if self.kind == "helper":
             return [f"{pad}return;" if node.value is None else f"{pad}return {self.expression(node.value)};"]
-        if self.kind == "fragment":
-            return [f"{pad}{self.stage.colour} = {self.expression(node.value)};", f"{pad}return;"]
         values = node.value.elts if isinstance(node.value, ast.Tuple) else [node.value]
-        names = ["gl_Position", *(v.name for v in self.stage.interface.outputs)]
+        names = self.stage.colours if self.kind == "fragment" else \
+            ["gl_Position", *(v.name for v in self.stage.interface.outputs)]
         return [*(f"{pad}{name} = {self.expression(value)};" for name, value in zip(names, values)
                   if name not in self.direct), f"{pad}return;"]
 

@@ -1,8 +1,9 @@
 """A shader's interface, read from its signature: positional parameters are inputs (vertex attributes, or
 varyings for a fragment shader, or the stage's built-ins), keyword-only parameters are uniforms, and a
 vertex shader's return annotation names its varyings, e.g. `-> {"v_color": vec3, "v_id": flat(vec2)}`; it
-returns (gl_Position, *varyings) in that order. A fragment shader returns the colour (a vec4, or a float,
-vec2 or vec3 as annotated)."""
+returns (gl_Position, *varyings) in that order. A fragment shader returns its colour (a vec4, or a float,
+vec2 or vec3, or an int or uint vector for an integer attachment, as annotated), or with several outputs names
+them, `-> {"f_color": vec4, "f_normal": vec3}`, and returns them in that order: locations 0, 1, ..."""
 import ast
 import inspect
 import textwrap
@@ -62,11 +63,17 @@ class ShaderInterface:
     inputs: list = field(default_factory=list)          # Variables, in parameter order (incl. built-ins)
     uniforms: list = field(default_factory=list)        # Variables
     outputs: list = field(default_factory=list)         # vertex: the varyings after gl_Position
-    colour_type: str = "vec4"                           # fragment: what it returns (GLSL's out float ... vec4)
+    colours: list = field(default_factory=list)         # fragment: its outputs (location 0, 1, ...) as Variables
 
     @property
     def builtins(self):
         return BUILTIN_INPUTS[self.kind]
+
+    @property
+    def returns(self):
+        """A fragment shader's return type: its one output's, or the tuple of its outputs' types."""
+        types_ = tuple(v.type for v in self.colours)
+        return types_[0] if len(types_) == 1 else types_
 
     @property
     def attributes(self):
@@ -114,17 +121,27 @@ def module_helpers(function):
             and value.__code__.co_filename == filename}
 
 
-COLOUR_TYPES = ("float", "vec2", "vec3", "vec4")
+COLOUR_TYPES = ("float", "vec2", "vec3", "vec4", "int", "ivec2", "ivec3", "ivec4", "uint", "uvec2", "uvec3", "uvec4")
+DEFAULT_COLOUR = "frag_color"   # the name of a lone output annotated by its type alone
 
 
-def _colour_type(annotation, where):
-    """A fragment shader's colour: a float or a float vector; the components it lacks are written as 0, as
-    llvmpipe writes an `out vec3` (measured: (r, g, b, 0))."""
-    name = shading_types.type_name_of(annotation) if not isinstance(annotation, dict) else None
-    if name not in COLOUR_TYPES:
-        raise ShaderCompileError(f"{where}: a fragment shader returns its colour: annotate it -> vec4 (or float, "
-                                 f"vec2, vec3), not {annotation!r}")
-    return name
+def _colours(annotation, where):
+    """A fragment shader's outputs: a float or int vector each (1 to 4 components); the components one lacks
+    are written as 0, as llvmpipe writes an `out vec3` (measured: (r, g, b, 0))."""
+    named = annotation.items() if isinstance(annotation, dict) else [(DEFAULT_COLOUR, annotation)]
+    colours = []
+    for name, output in named:
+        type_name = shading_types.type_name_of(output) if not isinstance(output, (dict, Qualified)) else None
+        if type_name not in COLOUR_TYPES:
+            what = f"output {name!r}" if isinstance(annotation, dict) else "its colour"
+            raise ShaderCompileError(f"{where}: a fragment shader returns {what}: annotate it -> vec4 (or float, "
+                                     f"vec2, vec3, an int or uint vector), not {output!r}")
+        if not isinstance(name, str) or not name.isidentifier() or name.startswith("gl_"):
+            raise ShaderCompileError(f"{where}: output name {name!r} is not a name a shader may declare")
+        colours.append(Variable(name, type_name))
+    if not colours:
+        raise ShaderCompileError(f"{where}: a fragment shader returns at least one output")
+    return colours
 
 
 def _type_name(annotation, where):
@@ -184,7 +201,7 @@ def describe(function, kind):
         else:
             interface.inputs.append(variable)
     if kind == "fragment":
-        interface.colour_type = _colour_type(annotations.get("return", shading_types.vec4), where)
+        interface.colours = _colours(annotations.get("return", shading_types.vec4), where)
     if kind == "vertex":
         returned = annotations.get("return", {})
         if not isinstance(returned, dict):

@@ -2,8 +2,8 @@
 expressions GLSL converts to float (typecheck.py) become float32(i); int operations take GLSL's 32-bit meaning
 from shading/integer.py (llvmpipe's `/`, `%`, shifts, and wrap-around `+ - *`); float literals become
 float32 and `float(x)` float32(x); sums and products of four terms or more are regrouped as Mesa's GLSL
-compiler regroups them (reassociate.py). For Numba, a fragment shader's `discard()` becomes
-`return vec4(0.0), False` and every `return c` `return c, True`. The helper functions of the shader's file
+compiler regroups them (reassociate.py). A fragment shader's outputs are padded to four components; for Numba,
+its `discard()` becomes `return <zeros>, False` and every `return c` `return c, True`. The helper functions of the shader's file
 are rewritten too. Line numbers are kept, so errors and debuggers point into the user's file.
 
 An array `array(T, N)(a, b, ...)` is the tuple `(a, b, ...)`. A write to part of a vector, matrix or array
@@ -32,7 +32,7 @@ from ..shading import integer
 from ..shading.qualifiers import Discard
 from ..shading import textures
 from ..shading import types as shading_types
-from ..shading.types import _swizzle, vec4
+from ..shading.types import TYPES, _swizzle
 from .interface import module_helpers, source_tree
 from . import quads
 from .algebraic import CALLED, Algebraic
@@ -184,10 +184,10 @@ _INTEGER_FUNCTIONS = {
 
 
 class _DiscardToReturn(ast.NodeTransformer):
-    """Fragment shaders: `discard()` -> `return vec4(0.0), False`; `return c` -> `return c, True`."""
+    """Fragment shaders: `discard()` -> `return <zero outputs>, False`; `return c` -> `return c, True`."""
 
-    def __init__(self, names):
-        self.names = names
+    def __init__(self, nothing):
+        self.nothing = nothing      # the expression of the outputs' zeros
         self._inside = False
 
     def visit_FunctionDef(self, node):
@@ -200,8 +200,7 @@ class _DiscardToReturn(ast.NodeTransformer):
     def visit_Expr(self, node):
         call = node.value
         if isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id == "discard":
-            dead = ast.Tuple([_call(self.names["vec4"], [_call(self.names["float32"], [ast.Constant(0.0)], node)], node),
-                              ast.Constant(False)], ast.Load())
+            dead = ast.Tuple([deepcopy(self.nothing), ast.Constant(False)], ast.Load())
             return ast.copy_location(ast.Return(dead), node)
         return node
 
@@ -271,22 +270,43 @@ def _rewritten(function, kind, names, types, namespace, compiled):
         arguments.args += arguments.kwonlyargs  # uniforms: positional after the inputs (Numba binds keyword-only
         arguments.kwonlyargs, arguments.kw_defaults = [], []  # parameters unreliably)
         if kind == "fragment":
-            tree = _DiscardToReturn(names).visit(tree)
+            nothing = _Zeros(names, types.structs).of(padded_returns(types.shader.returns))
+            tree = _DiscardToReturn(nothing).visit(tree)
     ast.fix_missing_locations(tree)
     local = {}
     exec(compile(tree, function.__code__.co_filename, "exec"), namespace, local)
     return local[function.__name__]
 
 
-def _pad_colour(definition, colour_type, names):
-    """A fragment shader's returned float, vec2 or vec3 as the vec4 the stage writes, its other components 0."""
-    missing = 4 - {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}[colour_type]
-    if not missing:
-        return
+def padded_colour_type(type_name):
+    """The four-component type an output of `type_name` is written as: vec4, ivec4 or uvec4."""
+    return {"float": "vec4", "int": "ivec4", "uint": "uvec4"}[shading_types.component_type(type_name)]
+
+
+def padded_returns(returns):
+    """A fragment shader's return type (one type, or a tuple of its outputs') with every output padded."""
+    return tuple(map(padded_colour_type, returns)) if isinstance(returns, tuple) else padded_colour_type(returns)
+
+
+def _pad_colour(definition, returns, names):
+    """Each output a fragment shader returns (a float, int or uint scalar or vector) as the four components
+    the stage writes, the others 0."""
+    outputs = returns if isinstance(returns, tuple) else (returns,)
+
+    def padded(value, type_name):
+        missing = 4 - shading_types.vector_size(type_name)
+        if not missing:
+            return value
+        zero = ast.Constant(0.0 if shading_types.component_type(type_name) == "float" else 0)
+        return ast.copy_location(ast.Call(ast.Name(names[padded_colour_type(type_name)], ast.Load()),
+                                          [value] + [zero] * missing, []), value)
+
     for node in _own_nodes(definition):
         if isinstance(node, ast.Return) and node.value is not None:
-            node.value = ast.copy_location(ast.Call(ast.Name(names["vec4"], ast.Load()), [node.value] + [
-                ast.Constant(0.0)] * missing, []), node.value)
+            if isinstance(returns, tuple):
+                node.value.elts = [padded(v, t) for v, t in zip(node.value.elts, outputs)]
+            else:
+                node.value = padded(node.value, returns)
 
 
 def _own_nodes(definition):
@@ -332,7 +352,7 @@ def _quad_shader(definition, function, names, types, helper=False):
     if not helper:
         inputs = [v.name for v in describe(function, "fragment").inputs]
         return quads.QuadShader(definition, inputs, types.shader.variables, zero.of, cross_lane, names,
-                                error).rewrite()
+                                error, returns=padded_returns(types.shader.returns)).rewrite()
     instances = [h for h in types.helpers if h.function is function]
     if any((h.variables, h.returns) != (instances[0].variables, instances[0].returns) for h in instances):
         raise error(definition.lineno, f"helper {function.__name__} is called with arguments of different types, "
@@ -349,6 +369,8 @@ class _Zeros:
         self.names, self.structs = names, structs
 
     def of(self, type_name):
+        if isinstance(type_name, tuple):              # a fragment shader's several outputs
+            return ast.Tuple([self.of(t) for t in type_name], ast.Load())
         call = lambda name, *arguments: ast.Call(ast.Name(self.names[name], ast.Load()), list(arguments), [])
         float_zero = call("float32", ast.Constant(0.0))
         parts = shading_types.array_parts(type_name)
@@ -429,10 +451,13 @@ def python_shader(interface, types):
     if in_quads:                              # each lane's (colour, alive), discard included
         return lambda *args: call(args)
     if interface.kind == "fragment":
+        returns = padded_returns(interface.returns)
+        nothing = tuple(TYPES[t](0) for t in returns) if isinstance(returns, tuple) else TYPES[returns](0)
+
         def fragment(*args):
             try:
                 return call(args), True
             except Discard:
-                return vec4(0.0), False
+                return nothing, False
         return fragment
     return lambda *args: call(args)

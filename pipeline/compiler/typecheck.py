@@ -338,10 +338,10 @@ class _Checker:
         else:
             if not _always_returns(self.tree.body):
                 what = "gl_Position and its varyings" if self.kind == "vertex" else \
-                    f"a {self.interface.colour_type} (or discard())"
+                    f"{_outputs_described(self.interface)} (or discard())"
                 raise self.error(self.tree.body[-1].end_lineno, f"must return {what} at the end")
             self.types.returns = ("vec4", *(v.type for v in self.interface.outputs)) if self.kind == "vertex" \
-                else self.interface.colour_type
+                else self.interface.returns
         return self.types
 
     def refuse_loop_variable_misuse(self):
@@ -566,20 +566,23 @@ class _Checker:
         if self.kind == "helper":
             self.returned.append((None if node.value is None else self.expression(node.value), node.lineno))
             return
-        if self.kind == "fragment":
+        colours = self.interface.colours
+        if self.kind == "fragment" and len(colours) == 1:
             got = self.expression(node.value) if node.value is not None else "nothing"
-            wanted = self.interface.colour_type
+            wanted = colours[0].type
             if not self.coerce(node.value, got, wanted):
                 raise self.error(node.lineno, f"returns {got}: a fragment shader returns the colour, a {wanted} "
                                               "as annotated")
             return
-        outputs = self.interface.outputs
         values = node.value.elts if isinstance(node.value, ast.Tuple) else [node.value] if node.value else []
-        names = ["gl_Position", *(v.name for v in outputs)]
+        if self.kind == "fragment":
+            names, expected = [v.name for v in colours], [v.type for v in colours]
+        else:
+            names = ["gl_Position", *(v.name for v in self.interface.outputs)]
+            expected = ["vec4", *(v.type for v in self.interface.outputs)]
         if len(values) != len(names):
             raise self.error(node.lineno, f"returns {len(values)} value{'s' * (len(values) != 1)}, but its annotation "
                                           f"makes it return {len(names)}: {', '.join(names)}")
-        expected = ["vec4", *(v.type for v in outputs)]
         for value, name, wanted in zip(values, names, expected):
             got = self.expression(value)
             if not self.coerce(value, got, wanted):
@@ -814,7 +817,8 @@ class _Checker:
                                       "they must have the same type")
 
     def expression_Tuple(self, node):
-        raise self.error(node.lineno, "a tuple: only a vertex shader returns several values")
+        raise self.error(node.lineno, "a tuple: only a vertex shader, or a fragment shader with several outputs, "
+                                      "returns several values")
 
     def expression_Call(self, node):
         if node.keywords:
@@ -989,6 +993,13 @@ def _constant_int(node):
     if isinstance(node, ast.Constant) and type(node.value) is int:
         return node.value
     return None
+
+
+def _outputs_described(interface):
+    colours = interface.colours
+    if len(colours) == 1:
+        return f"a {colours[0].type}"
+    return f"its outputs ({', '.join(f'{v.name}: {v.type}' for v in colours)})"
 
 
 def _always_returns(body):

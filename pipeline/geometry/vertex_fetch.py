@@ -109,9 +109,10 @@ def vertex_sequence(index_data, element_size, first, count):
     return np.frombuffer(index_data, dtype=dtype, count=count, offset=first * element_size)
 
 
-def fetch_attributes(program, bindings, largest_vertex, instances):
+def fetch_attributes(program, bindings, largest_vertex, instances, indices=None, first=0):
     """The shader's attributes as (flat array, divisor) pairs in its order, checking that every row the draw
-    reads exists."""
+    reads exists (`indices`: an indexed draw's entries of the index buffer from entry `first`, which an error
+    then names)."""
     attributes = []
     for variable in program.vertex.attributes:
         binding = bindings[variable.name]
@@ -124,8 +125,12 @@ def fetch_attributes(program, bindings, largest_vertex, instances):
             needed = (instances - 1) // binding.format.divisor + 1 if instances else 0
             what = f"instance {instances - 1}"
         if needed > rows:
-            raise DrawError(f"attribute {variable.name!r}: the draw reads {what} but its buffer "
-                            f"({len(data)} bytes, format {binding.format.text!r}) holds only {rows}")
+            held = f"({len(data)} bytes, format {binding.format.text!r}) holds only {rows}"
+            if binding.format.divisor == 0 and indices is not None:
+                entry = int(np.argmax(indices))
+                raise DrawError(f"index buffer entry {first + entry} is {int(indices[entry])}, but attribute "
+                                f"{variable.name!r}'s buffer {held} vertices")
+            raise DrawError(f"attribute {variable.name!r}: the draw reads {what} but its buffer {held}")
         integer = variable.is_integer
         if integer != (binding.field.kind in ("i", "u")):
             raise DrawError(f"attribute {variable.name!r} is {variable.type} in the shader but its buffer "

@@ -22,6 +22,7 @@ shading, the depth test; fragment: the shader, without writes). The drawing vari
 """
 from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
 from ..shading.types import component_type
+from ..fragment.render_targets import RGBA8
 from .interface import check_template, component_name, user_name
 from .vertex_loop import uniform_loads
 
@@ -41,7 +42,7 @@ def run_fragment_part(part_index, {parameters}):
     then has only the small loop above to transform)."""
     fp_state = flush_denormals()  # as llvmpipe's rasterizer threads run (kernels/denormals.py)
 {uniform_loads}
-    height, width = color.shape[0], color.shape[1]
+    height, width = target_height, target_width
     half = np.float32(0.5)
     one = np.float32(1.0)
     zero = np.float32(0.0)
@@ -199,21 +200,21 @@ SHADE_SPAN = check_template('''
                         span_color[i] = pack_unorm8(out_color)
                         span_alive[i] = alive
 {stop_after_fragment}
-                    color_row = color[py, first:last + 1]  # depth test and output merge, branch free (SIMD)
+                    color_row = color0[py, first:last + 1]  # depth test and output merge, branch free (SIMD)
                     if depth_test:
                         depth_row = depth[py, first:last + 1]
                         for i in range(last - first + 1):
                             stored = depth_row[i]
                             keep = span_alive[i] & passes(depth_function, span_z24[i], stored)
                             old = color_row[i]
-                            color_row[i] = merge(old, blended(old, span_color[i], blending, blend_state), color_mask) \
-                                if keep else old
+                            color_row[i] = merge(old, blended(old, span_color[i], blending, blend_state),
+                                                 color_masks[0]) if keep else old
                             depth_row[i] = span_z24[i] if keep & depth_write else stored
                     else:
                         for i in range(last - first + 1):
                             old = color_row[i]
-                            color_row[i] = merge(old, blended(old, span_color[i], blending, blend_state), color_mask) \
-                                if span_alive[i] else old
+                            color_row[i] = merge(old, blended(old, span_color[i], blending, blend_state),
+                                                 color_masks[0]) if span_alive[i] else old
 ''')
 SHADE_FRAGMENTS = check_template('''
                     for i in range(last - first + 1):  # each fragment: depth test, shader, output merge
@@ -226,9 +227,7 @@ SHADE_FRAGMENTS = check_template('''
                         if not alive:
                             continue
 {stop_after_fragment}
-                        old = color[py, px]
-                        color[py, px] = merge(old, blended(old, pack_unorm8(out_color), blending, blend_state),
-                                              color_mask)
+{writes}
                         if depth_test and depth_write:
                             depth[py, px] = z24
 ''')
@@ -325,23 +324,32 @@ def _quad_lanes(program, code):
     return lines, arguments
 
 
-def _quad_writes():
+def _colour_writes(program, layout, y, x, result, indent):
+    """The statements writing the shader's outputs (`result`: its one output, or the tuple of them) at (y, x):
+    output i into attachment i, by its format (fragment/render_targets.py); an output beyond the attachments
+    is dropped, as llvmpipe drops it."""
+    several = len(program.fragment.colours) > 1
+    return [" " * indent + target.write_source(f"color{i}", y, x, f"{result}[{i}]" if several else result,
+                                               f"color_masks[{i}]")
+            for i, target in enumerate(layout[:len(program.fragment.colours)])]
+
+
+def _quad_writes(program, layout):
     pad = " " * 24
     lines = []
     for lane in range(4):
         x, y = ("qx + 1" if lane & 1 else "qx"), ("py + 1" if lane >> 1 else "py")
         lines += [f"{pad}if keep{lane} and lane{lane}_alive:",
-                  f"{pad}    old = color[{y}, {x}]",
-                  f"{pad}    color[{y}, {x}] = merge(old, blended(old, pack_unorm8(lane{lane}_colour), blending, "
-                  "blend_state), color_mask)",
+                  *_colour_writes(program, layout, y, x, f"lane{lane}_colour", 28),
                   f"{pad}    if depth_test and depth_write:",
                   f"{pad}        depth[{y}, {x}] = lane{lane}_z24"]
     return lines
 
 
-def generate(program, interface, variant=DRAW, quads=False):
+def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,)):
     """The loop's source; `variant` is DRAW, or the stage (STAGES) after which a timing variant stops; `quads`:
-    the shader is in lockstep over 2x2 quads (compiler/quads.py)."""
+    the shader is in lockstep over 2x2 quads (compiler/quads.py); `layout`: the colour attachments' formats
+    (render_targets.RenderTarget each)."""
     assert variant in STAGES, variant
     shader = program.fragment
     code = _plane_code(program)
@@ -353,20 +361,20 @@ def generate(program, interface, variant=DRAW, quads=False):
         rows = QUAD_ROWS.format(
             planes=planes, lanes="\n".join(lanes), shader_arguments=", ".join(arguments),
             results=", ".join(f"lane{lane}_colour, lane{lane}_alive" for lane in range(4)),
-            writes="\n".join(_quad_writes()), setup_only_empty=" and planes_ready" if setup_only else "",
+            writes="\n".join(_quad_writes(program, layout)), setup_only_empty=" and planes_ready" if setup_only else "",
             stop_after_raster=_stop(variant, "raster", "continue", 24),
             stop_after_fragment=_stop(variant, "fragment", "continue", 24))
     else:
         inputs, arguments = _input_loads(program, 24)
         arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
-        span = shader.straight_line
+        span = shader.straight_line and layout == (RGBA8,) and len(shader.colours) == 1  # packed RGBA8 spans
         indent = 20 if span else 24
         call_shader = CALL_SHADER.format(
             varying_loads="\n".join(code["varying_loads"]) or "                        pass",
             input_loads="\n".join(inputs) or "                        pass",
             shader_arguments=", ".join(arguments)).strip("\n")
         shading = (SHADE_SPAN if span else SHADE_FRAGMENTS).format(
-            call_shader=call_shader,
+            call_shader=call_shader, writes="\n".join(_colour_writes(program, layout, "py", "px", "out_color", 24)),
             stop_after_raster=_stop(variant, "raster", "continue", indent),
             stop_after_fragment=_stop(variant, "fragment", "continue", indent)).strip("\n")
         rows = ROWS.format(planes=planes, shading=shading, interpolate="\n".join(code["interpolate"]) or

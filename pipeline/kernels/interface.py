@@ -50,7 +50,7 @@ def storage_array(variable):
     return array(np.int32 if variable.is_integer else np.float32)
 
 
-INT, BOOL, MASK, FLOAT = numba.types.int64, numba.types.boolean, numba.types.uint32, numba.types.float32
+INT, BOOL, FLOAT = numba.types.int64, numba.types.boolean, numba.types.float32
 
 
 @dataclass(frozen=True)
@@ -122,17 +122,21 @@ def vertex_kernel(program):
                            parameters)
 
 
-def fragment_kernel(program):
-    """run_fragment_stage: rasterizes the triangles and runs the fragment stage (see fragment_loop)."""
+def fragment_kernel(program, layout):
+    """run_fragment_stage: rasterizes the triangles and runs the fragment stage (see fragment_loop), into colour
+    attachments of the formats `layout` (fragment.render_targets.RenderTarget each)."""
     parameters = [Parameter("triangles", array(np.int32, 2), "triangles"),
                   Parameter("through_pipeline", array(np.bool_), "through_pipeline"),
                   Parameter("window", array(np.float32, 2), "window"),
                   Parameter("varyings", array(np.float32, 2), "varyings")]
     parameters += uniform_parameters(program.fragment)
-    parameters += [Parameter("color", array(np.uint32, 2), "color"),
+    parameters += [Parameter(f"color{i}", array(*target.kernel_array), f"colors[{i}]")
+                   for i, target in enumerate(layout)]
+    parameters += [Parameter("target_width", INT, "size[0]"),
+                   Parameter("target_height", INT, "size[1]"),
                    Parameter("depth", array(np.uint32, 2), "depth"),
                    Parameter("scissor", array(np.int32), "state.scissor"),
-                   Parameter("color_mask", MASK, "state.color_write_mask"),
+                   Parameter("color_masks", array(np.uint32), "state.color_write_masks"),
                    Parameter("blending", BOOL, "state.blending"),
                    Parameter("blend_state", array(np.int32), "state.blend_state"),
                    Parameter("cull_mode", INT, "state.cull_mode"),
@@ -148,4 +152,4 @@ def fragment_kernel(program):
                    Parameter("first_provoking", BOOL, "state.first_provoking"),
                    Parameter("n_threads", INT, "n_threads")]
     return KernelInterface("run_fragment_stage", ["triangles", "through_pipeline", "window", "varyings", "uniforms",
-                                                  "color", "depth", "state", "n_threads"], parameters)
+                                                  "colors", "size", "depth", "state", "n_threads"], parameters)

@@ -48,12 +48,15 @@ def test_bad_format_string(ctx, prog):
 
 
 def test_index_outside_vertex_buffer(ctx, prog):
-    ibo = ctx.buffer(np.array([0, 1, 3], "i4"))
+    ibo = ctx.buffer(np.array([0, 1, 3, 0, 2, 1], "i4"))
     vao = ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f", "in_pos", "in_color")], index_buffer=ibo)
     fbo = ctx.simple_framebuffer((4, 4))
     fbo.use()
-    with pytest.raises(pipeline.Error, match="vertex 3"):
+    with pytest.raises(pipeline.Error, match="index buffer entry 2 is 3, but attribute 'in_pos''s buffer .* holds "
+                                             "only 3 vertices"):
         vao.render()
+    with pytest.raises(pipeline.Error, match="index buffer entry 2 is 3"):   # entries counted from the buffer's start
+        vao.render(vertices=3, first=1)
 
 
 def test_too_many_vertices(ctx, prog):

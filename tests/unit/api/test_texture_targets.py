@@ -1,6 +1,6 @@
 """ctx.texture_cube, texture_array, texture3d and depth_texture behave as moderngl's: the bytes written (faces,
 layers, slices, viewports, alignments, dtypes) and read back, the state each starts with, Z24 depth upload and
-read-back, a depth texture (and an RGBA8 texture) as a framebuffer's attachment; and the errors for bad input."""
+read-back, a depth texture (and a colour texture) as a framebuffer's attachment; and the errors for bad input."""
 import moderngl
 import numpy as np
 import pytest
@@ -301,7 +301,7 @@ def test_draws_and_clears_bump_the_attached_textures_version():
     depth, colour = ctx.depth_texture((4, 4)), ctx.texture((4, 4), 4)
     fbo = ctx.framebuffer(colour, depth)
     assert depth.array.base is not None and np.shares_memory(depth.array, depth._levels[0])
-    assert np.shares_memory(colour.packed, colour._levels[0])
+    assert np.shares_memory(colour.array, colour._levels[0])
     before = depth.version, colour.version
     _scene(ctx, fbo)
     assert depth.version > before[0] and colour.version > before[1]
@@ -364,9 +364,7 @@ def test_bad_input_names_the_problem():
         ctx.depth_texture_cube((3, 3), bytes(216), alignment=8)
     with pytest.raises(Error, match="cannot set swizzle for depth textures"):
         ctx.depth_texture_cube((3, 3)).swizzle = "R"
-    with pytest.raises(Error, match="colour attachments must be"):
-        ctx.framebuffer([ctx.texture((3, 2), 3)])
-    with pytest.raises(Error, match="colour attachments must be"):
+    with pytest.raises(Error, match="colour attachment 0 must be a colour renderbuffer or a 2D texture"):
         ctx.framebuffer([depth])
     with pytest.raises(Error, match="the depth attachment must be"):
         ctx.framebuffer([ctx.texture((3, 2), 4)], ctx.texture((3, 2), 4))
