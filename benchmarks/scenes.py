@@ -2,7 +2,7 @@
 returns its RGBA bytes; it runs unchanged on the emulator and on a moderngl context."""
 import numpy as np
 
-from pipeline import CULL_FACE, DEPTH_TEST  # moderngl's values: the scenes run on both
+from pipeline import BLEND, CULL_FACE, DEFAULT_BLENDING, DEPTH_TEST, LINES  # moderngl's values: the scenes run on both
 from pipeline.tools.scene import library_program
 from pipeline.transforms import column_major, perspective, scale, translate
 
@@ -105,6 +105,68 @@ def many_draws(ctx, size=(1024, 768), draws=1000):
     return frame, len(indices) // 3 * draws, size[0] * size[1]
 
 
+def particle_quads(rng, count, size, radius_pixels):
+    """Rows (x, y, u, v, r, g, b, a) of `count` quads (two triangles each) of about radius_pixels around random
+    centres of a framebuffer of `size`, for the particle shader."""
+    centres = rng.uniform(-1.0, 1.0, (count, 2))
+    radius = rng.uniform(0.5, 1.0, (count, 1)) * 2 * radius_pixels / np.array(size)
+    colour = np.concatenate([rng.uniform(0.2, 1.0, (count, 3)), rng.uniform(0.3, 0.9, (count, 1))], axis=1)
+    corners = np.array([(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)], "f4")
+    xy = centres[:, None, :] + corners[None] * radius[:, None, :]
+    uv = np.broadcast_to(corners, (count, 6, 2))
+    rgba = np.broadcast_to(colour[:, None, :], (count, 6, 4))
+    return np.concatenate([xy, uv, rgba], axis=2).astype("f4").reshape(-1, 8)
+
+
+def particles(ctx, size=(1280, 720), count=5000):
+    """Alpha-blended soft particles: `count` quads about 16 pixels across, back to front over the frame."""
+    rows = particle_quads(np.random.default_rng(4), count, size, 8.0)
+    prog = library_program(ctx, "particle")
+    vao = ctx.vertex_array(prog, [(ctx.buffer(rows.tobytes()), "2f 2f 4f", "in_pos", "in_uv", "in_color")])
+    fbo = ctx.simple_framebuffer(size)
+
+    def frame():
+        fbo.use()
+        ctx.enable_only(BLEND)
+        ctx.blend_func = DEFAULT_BLENDING
+        fbo.clear(0.05, 0.1, 0.2, 1.0)
+        vao.render()
+        ctx.enable_only(0)
+        return fbo.read(components=4)
+
+    return frame, 2 * count, size[0] * size[1]
+
+
+def lines(ctx, size=(1920, 1080), count=20000):
+    """A wireframe-like tangle: `count` lines of every slope, 20 to 200 pixels long, 1 and 2 pixels wide, with
+    the depth test."""
+    rng = np.random.default_rng(6)
+    start = rng.uniform(-1, 1, (count, 2))
+    direction = rng.normal(size=(count, 2))
+    length = rng.uniform(20, 200, (count, 1)) * 2 / np.array(size)
+    end = start + direction / np.linalg.norm(direction, axis=1, keepdims=True) * length
+    z = rng.uniform(-0.9, 0.9, (count, 1))
+    ends = np.stack([np.concatenate([start, z], 1), np.concatenate([end, z], 1)], 1).reshape(-1, 3)
+    colours = np.repeat(rng.uniform(0.2, 1.0, (count, 3)), 2, axis=0)
+    rows = np.concatenate([ends, colours], 1).astype("f4")
+    prog = library_program(ctx, "color")
+    prog["mvp"].write(column_major(np.identity(4)))
+    vao = ctx.vertex_array(prog, [(ctx.buffer(rows.tobytes()), "3f 3f", "in_pos", "in_color")])
+    fbo = ctx.simple_framebuffer(size)
+
+    def frame():
+        fbo.use()
+        ctx.enable_only(DEPTH_TEST)
+        fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        for width in (1.0, 2.0):
+            ctx.line_width = width
+            vao.render(LINES, vertices=count, first=0 if width == 1.0 else count)
+        ctx.line_width = 1.0
+        return fbo.read(components=4)
+
+    return frame, count, size[0] * size[1]
+
+
 def _floor(ctx, size, shader, texture_size=256):
     """A plane to the horizon filling the lower half of the frame, textured with a mipmapped checkerboard of
     texture_size^2 texels; the far half of the frame a sky of the same plane seen from below."""
@@ -159,4 +221,6 @@ SCENES = {
     "per-pixel lit: 4 Blinn-Phong spheres, 1920x1080": lambda ctx: _sphere_grid(ctx, (1920, 1080), 40, 2, "lit"),
     "textured: trilinear 256x256 to the horizon, 1920x1080": lambda ctx: _floor(ctx, (1920, 1080), "textured"),
     "derivatives: bump-mapped planes, 1920x1080": lambda ctx: _floor(ctx, (1920, 1080), "bump_mapped"),
+    "particles: 5000 alpha-blended quads, 1280x720": lambda ctx: particles(ctx),
+    "lines: 20k lines of widths 1 and 2, 1920x1080": lambda ctx: lines(ctx),
 }

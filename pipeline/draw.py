@@ -11,7 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .geometry import clipping, primitive_assembly, viewport
+from .api.constants import LINES, POINTS
+from .geometry import clipping, primitive_assembly, unfilled, viewport
 from .geometry.vertex_fetch import fetch_attributes
 from .kernels import fragment_loop
 from .kernels.jit import threads
@@ -43,11 +44,13 @@ class Batch:
 @dataclass
 class VertexOutputs:
     """What the vertex loop writes for a batch's (instance, vertex) slots: clip positions, varyings (one
-    column per component), window coordinates (x, y, z, 1/w) and outcodes."""
+    column per component), window coordinates (x, y, z, 1/w), outcodes and the gl_PointSize the shader wrote
+    (when it writes one)."""
     positions: np.ndarray
     varyings: np.ndarray
     window: np.ndarray
     codes: np.ndarray
+    point_sizes: np.ndarray
 
     @classmethod
     def of(cls, batch, compiled):
@@ -57,7 +60,8 @@ class VertexOutputs:
             n = batch.n_slots
             outputs = batch.vertex_outputs[id(compiled)] = (compiled, cls(
                 np.empty(n * 4, np.float32), np.empty(n * compiled.program.varying_width, np.float32),
-                np.empty((n, 4), np.float32), np.empty(n, np.int32)))
+                np.empty((n, 4), np.float32), np.empty(n, np.int32),
+                np.empty(n if compiled.program.vertex.writes_point_size else 1, np.float32)))
         return outputs[1]
 
 
@@ -115,16 +119,16 @@ def draw_triangles(kernels, plan, uniforms, colors, size, depth, state):
     """Draw the planned triangles into the colour arrays (one per attachment, as its format's RenderTarget
     writes it) and the depth array of a framebuffer of `size`. `kernels` maps a fragment-loop variant to the
     program's CompiledProgram for these attachments (only DRAW is used here), `uniforms` is (vertex,
-    fragment) tuples of the uniform arrays in the shaders' order. The framebuffer is written in draw order whatever the batching,
-    so the result does not depend on it. A draw of several batches that fails part way (an error, Ctrl-C)
+    fragment) tuples of the uniform arrays in the shaders' order. The framebuffer is written in draw order
+    whatever the batching, so the result does not depend on it. A draw of several batches that fails part way (an error, Ctrl-C)
     restores the framebuffer it was drawing into."""
     compiled = kernels[fragment_loop.DRAW]
     n_threads = 1 if compiled.debug else threads()
     with _restored_on_failure(plan, compiled, colors, depth):
         for batch in plan:
-            triangles, through_pipeline, window, varyings = _geometry(compiled, plan, uniforms[0], batch, state)
-            compiled.call_fragment_kernel(compiled.run_fragment_stage, triangles, through_pipeline, window,
-                                          varyings, uniforms[1], colors, size, depth, state, n_threads)
+            primitives = _geometry(compiled, plan, uniforms[0], batch, state)
+            compiled.call_fragment_kernel(compiled.run_fragment_stage, *primitives, uniforms[1], colors, size, depth,
+                                          state, n_threads)
 
 
 def draw_triangles_timed(kernels, plan, uniforms, colors, size, depth, state, stage_times):
@@ -137,15 +141,15 @@ def draw_triangles_timed(kernels, plan, uniforms, colors, size, depth, state, st
             start = time.perf_counter()
             outputs, outside = _vertex_stage(compiled, plan, uniforms[0], batch, state)
             after_vertex = time.perf_counter()
-            triangles, through_pipeline, window, varyings = _clip_stage(compiled, batch, outputs, outside, state)
+            primitives = _clip_stage(compiled, batch, outputs, outside, state)
             _add(stage_times, "vertex", after_vertex - start)
             _add(stage_times, "clip", time.perf_counter() - after_vertex)
             cumulative = []
             for stage in fragment_loop.STAGES:  # each variant also runs the stages before its own
                 variant = kernels[stage]
                 start = time.perf_counter()
-                variant.call_fragment_kernel(variant.run_fragment_stage, triangles, through_pipeline, window,
-                                             varyings, uniforms[1], colors, size, depth, state, n_threads)
+                variant.call_fragment_kernel(variant.run_fragment_stage, *primitives, uniforms[1], colors, size,
+                                             depth, state, n_threads)
                 cumulative.append(time.perf_counter() - start)
             for stage, before, after in zip(fragment_loop.STAGES, [0.0] + cumulative, cumulative):
                 _add(stage_times, stage, max(after - before, 0.0))
@@ -194,21 +198,45 @@ def _vertex_stage(compiled, plan, vertex_uniforms, batch, state):
     return outputs, outside   # outside: whether some vertex is outside a clip plane
 
 
+_FRONT = np.ones(1, np.bool_)
+
+
 def _clip_stage(compiled, batch, outputs, outside, state):
-    """The batch's triangles after clipping: (triangles, through_pipeline, window, varyings)."""
+    """The batch's primitives after clipping, as the fragment loop takes them: (rows, through_pipeline, window,
+    varyings, point sizes, line facing). A point whose centre is outside a clip plane is dropped, the others
+    pass untouched (draw_pipe_clip.c clip_point); lines and triangles are clipped; in wireframe, triangles
+    become the lines of their edges (unfilled.py), each with its triangle's face (other lines face front)."""
     n_slots = batch.n_slots
     window = outputs.window
     varyings = outputs.varyings.reshape(n_slots, -1)
-    if not outside:
-        return batch.triangles, np.zeros(len(batch.triangles), np.bool_), window, varyings
-    # some vertex is outside a clip plane: Mesa's pipeline and the clipper
+    rows = batch.triangles
     scale, translate = viewport.viewport_transform_constants(state.viewport, state.depth_range)
+    positions = outputs.positions.reshape(n_slots, 4)
+    if state.wireframe:
+        window, varyings, lines, facing = unfilled.wireframe_lines(
+            positions, window, varyings, rows, outputs.codes, compiled.program.interpolation_modes, scale, translate,
+            state.first_provoking, state.cull_mode, state.front_is_ccw, state.wireframe_offset, state.offset_units,
+            state.offset_factor)
+        return lines, np.zeros(len(lines), np.bool_), window, varyings, outputs.point_sizes, facing
+    not_through = np.zeros(len(rows), np.bool_)
+    if not outside:
+        facing = np.ones(len(rows), np.bool_) if compiled.primitive == LINES else _FRONT
+        return rows, not_through, window, varyings, outputs.point_sizes, facing
+    if compiled.primitive == POINTS:
+        rows = rows[outputs.codes[rows[:, 0]] == 0]
+        return rows, not_through[:len(rows)], window, varyings, outputs.point_sizes, _FRONT
+    if compiled.primitive == LINES:
+        window, varyings, lines = clipping.clip_lines(positions, window, varyings, rows, outputs.codes,
+                                                      compiled.program.interpolation_modes, scale, translate,
+                                                      state.first_provoking)
+        return lines, np.zeros(len(lines), np.bool_), window, varyings, outputs.point_sizes, np.ones(len(lines), np.bool_)
+    # some vertex is outside a clip plane: Mesa's pipeline and the clipper
     through_pipeline = clipping.through_pipeline(outputs.codes, batch.fetched_slots, batch.fetched_starts,
                                                  batch.segment_of_triangle, batch.instances, len(batch.vertex_ids))
     _, window, varyings, triangles, through_pipeline = clipping.clip_triangles(
-        outputs.positions.reshape(n_slots, 4), window, varyings, batch.triangles, outputs.codes, through_pipeline,
-        compiled.program.interpolation_modes, scale, translate, state.first_provoking)
-    return triangles, through_pipeline, window, varyings
+        positions, window, varyings, rows, outputs.codes, through_pipeline, compiled.program.interpolation_modes,
+        scale, translate, state.first_provoking)
+    return triangles, through_pipeline, window, varyings, outputs.point_sizes, _FRONT
 
 
 def _geometry(compiled, plan, vertex_uniforms, batch, state):

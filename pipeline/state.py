@@ -30,10 +30,16 @@ class PipelineState:
     depth_test: bool = run_time()           # enabled and a depth attachment exists
     depth_function: int = run_time()        # fragment.depth_test codes (GL's bit patterns)
     depth_write: bool = run_time()
-    polygon_offset: bool = run_time()       # GL_POLYGON_OFFSET_FILL (moderngl: a non-zero ctx.polygon_offset)
+    polygon_offset: bool = run_time()       # add the offset slot to z (filled triangles: moderngl's non-zero
+                                            # ctx.polygon_offset; lines: always, the slot 0)
     offset_units: np.float32 = run_time()   # raster.interpolation.depth_offset_units of the units
     offset_factor: np.float32 = run_time()
     scissor: np.ndarray = run_time()        # the pixels that may be written: (x0, y0, x1, y1), ends excluded
+    point_size: np.float32 = run_time()     # the size of points (raster.points), unless per_vertex_point_size
+    per_vertex_point_size: bool = run_time()  # PROGRAM_POINT_SIZE, and the vertex shader writes gl_PointSize
+    line_width: int = run_time()            # raster.lines.fixed_line_width of ctx.line_width
+    wireframe: bool = run_time()            # ctx.wireframe, in a draw of triangles: their edges as lines
+    wireframe_offset: bool = run_time()     # the polygon offset, applied to a wireframe's vertices
     color_write_masks: np.ndarray = run_time()  # per colour attachment, output_merge.write_mask of its colour mask
     blending: bool = run_time()             # BLEND enabled (and a colour attachment to blend into)
     blend_state: np.ndarray = run_time()    # fragment.blending.blend_state: factors, equations, blend colour

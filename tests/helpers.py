@@ -1,4 +1,5 @@
 """Test-only helpers: places in the repository, and running one function on the emulator and on OpenGL."""
+import gc
 from pathlib import Path
 
 import pipeline
@@ -17,4 +18,5 @@ def on_both(function):
     reference.reset_state(ctx)
     with ctx:
         expected = function(ctx)
+        gc.collect()   # gc_mode "auto": the GL objects it made are released now, not during a later test
     return emulated, expected

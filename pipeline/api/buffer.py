@@ -1,10 +1,13 @@
 """moderngl.Buffer: bytes that vertex arrays read."""
+import re
+
 from .errors import Error, as_bytes
 from .strict import StrictAttributes
 
 
 class Buffer(StrictAttributes):
-    _PUBLIC = ("ctx", "dynamic", "version", "extra")
+    _PUBLIC = ("ctx", "version", "extra")
+    dynamic = property(lambda self: self._dynamic, doc="the usage hint given (read-only, as moderngl's)")
 
     def __init__(self, ctx, data=None, reserve=0, dynamic=False):
         if data is not None and reserve:
@@ -13,7 +16,9 @@ class Buffer(StrictAttributes):
             raise Error("buffer: missing data or reserve (as moderngl)")
         self.ctx = ctx
         self.extra = None
-        self.dynamic = dynamic
+        self._dynamic = dynamic
+        if isinstance(reserve, str):
+            reserve = strsize(reserve)
         self._data = bytearray(as_bytes(data)) if data is not None else bytearray(int(reserve))
         self.version = 0  # bumped by every change: draws cache what they derive from the contents
         if not self._data:
@@ -52,3 +57,12 @@ class Buffer(StrictAttributes):
     def release(self):
         self._data = bytearray()
         self.version += 1
+
+
+def strsize(text):
+    """moderngl's reading of a size given as text (mgl.strsize): digits not starting with 0, then nothing, 'B',
+    'KB', 'MB' or 'GB' (powers of 1024)."""
+    match = re.fullmatch(r"([1-9][0-9]*)(B|KB|MB|GB)?", text)
+    if match is None:
+        raise Error(f"buffer: reserve={text!r} is not a size (moderngl's: digits, then B, KB, MB or GB)")
+    return int(match[1]) * {None: 1, "B": 1, "KB": 1 << 10, "MB": 1 << 20, "GB": 1 << 30}[match[2]]

@@ -3,7 +3,7 @@ import numpy as np
 
 from ..draw import draw_triangles, draw_triangles_timed
 from ..fragment import blending, depth_test, output_merge
-from ..geometry import clipping, culling
+from ..geometry import clipping, culling, primitive_assembly
 from ..geometry.viewport import viewport_transform_constants
 from ..shading.types import component_type
 from ..raster import interpolation
@@ -11,6 +11,8 @@ from ..geometry.vertex_fetch import DrawError
 from ..state import PipelineState
 from . import constants
 from .buffer import Buffer
+from ..raster.lines import fixed_line_width
+from ..raster.points import WIDE_POINT_THRESHOLD
 from .constants import BLEND, CULL_FACE, DEPTH_TEST, MAX_TEXTURE_UNITS, NOTHING, RASTERIZER_DISCARD
 from .depth_texture import DepthTexture
 from .depth_texture_cube import DepthTextureCube
@@ -20,7 +22,7 @@ from .framebuffer import blit as framebuffer_blit
 from .program import Program
 from .renderbuffer import Renderbuffer
 from .sampler import Sampler
-from .strict import StrictAttributes, not_drawn_yet
+from .strict import StrictAttributes
 from .texture import Texture
 from .texture_3d import Texture3D
 from .texture_array import TextureArray
@@ -34,42 +36,50 @@ _CULL_FACES = {"back": culling.CULL_BACK, "front": culling.CULL_FRONT,
 class Context(StrictAttributes):
     """The emulator's context (pipeline.create_context())."""
 
-    # moderngl's plain settings: point_size acts on points only, line_width on lines, multisample on
-    # multisampled buffers, which the emulator refuses; the others
-    _PUBLIC = ("debug", "stage_times", "fbo", "cull_face", "front_face", "info", "version_code", "extra",
-               "point_size", "line_width", "multisample", "patch_vertices", "gc_mode", "includes")
-    wireframe = not_drawn_yet("ctx", "wireframe", False, "wireframe drawing")
+    # moderngl's plain attributes: ctx.fbo is, as there, a record of the last framebuffer use()d, which draws and
+    # clears do not read (they go to the one bound, self._bound)
+    _PUBLIC = ("debug", "stage_times", "fbo", "version_code", "extra")
 
     def __init__(self, debug=False, stage_timing=False):
         self.debug = debug
         self.stage_times = {} if stage_timing else None   # seconds per draw.STAGES, summed over the draws
         self.fbo = None
+        self._bound = None        # the framebuffer bound by the last use(): what draws and clears write
+        self._depth_mask = True   # GL's glDepthMask, as moderngl's use(), clear() and depth_mask setter leave it
         self._color_masks = [(True,) * 4] * MAX_COLOR_ATTACHMENTS  # GL's, per draw buffer: see Framebuffer.use
         self._flags = NOTHING
-        self.cull_face = "back"
-        self.front_face = "ccw"
+        self._cull_face = "back"
+        self._front_face = "ccw"
         self._depth_func = "<"
-        self.info = {"GL_RENDERER": "pipeline emulator (CPU, Numba)", "GL_VENDOR": "pipeline",
-                     "GL_VERSION": "3.3 emulated"}
+        self._info = {"GL_RENDERER": "pipeline emulator (CPU, Numba)", "GL_VENDOR": "pipeline",
+                      "GL_VERSION": "3.3 emulated"}
         self.version_code = 330
         self._scissor_box = None  # GL's scissor test: None (off) or (x, y, width, height), as Framebuffer sets it
         self._textures = {}     # texture unit -> the Texture bound to it (texture.use)
         self._samplers = {}     # texture unit -> the Sampler bound to it (sampler.use), overriding its state
         self.extra = None
         self._polygon_offset = (0.0, 0.0)
+        self._wireframe = False
         self._provoking_vertex = constants.LAST_VERTEX_CONVENTION
         self._depth_clamp_range = None
         self._blend_func = constants.DEFAULT_BLENDING * 2              # moderngl sets it at creation (moderngl.cpp)
         self._blend_equation = (constants.FUNC_ADD,) * 2
-        self.point_size, self.line_width, self.multisample, self.patch_vertices = 1.0, 1.0, True, 3
-        self.gc_mode, self.includes = None, {}
+        self._point_size = 1.0
+        self._line_width = 1.0
+        self._multisample, self._patch_vertices = True, 3
+        # llvmpipe's draw regions: whether they include the viewport rectangle (PROGRAM_POINT_SIZE when they were
+        # last computed: at the first draw after a read-back or finish, or when the framebuffer, viewport or
+        # scissor changed; notes/llvmpipe-points.md section 2), and what they were computed for
+        self._regions_clip_to_viewport = False
+        self._regions_of = None
+        self._includes = _NoIncludes()
 
     # -- state
     def enable(self, flags):
         self._flags |= _drawn_flags(flags, "enable")
 
     def disable(self, flags):
-        self._flags &= ~flags
+        self._flags &= ~_drawn_flags(flags, "disable")
 
     def enable_only(self, flags):
         self._flags = _drawn_flags(flags, "enable_only")
@@ -85,6 +95,79 @@ class Context(StrictAttributes):
         self._depth_func = value
 
     @property
+    def cull_face(self):
+        """'back' (moderngl's default), 'front' or 'front_and_back': the faces CULL_FACE culls."""
+        return self._cull_face
+
+    @cull_face.setter
+    def cull_face(self, value):
+        if str(value) not in _CULL_FACES:
+            raise Error(f"ctx.cull_face must be 'back', 'front' or 'front_and_back', not {value!r}")
+        self._cull_face = str(value)
+
+    @property
+    def front_face(self):
+        """'ccw' (moderngl's default) or 'cw'."""
+        return self._front_face
+
+    @front_face.setter
+    def front_face(self, value):
+        if str(value) not in ("ccw", "cw"):
+            raise Error(f"ctx.front_face must be 'ccw' or 'cw', not {value!r}")
+        self._front_face = str(value)
+
+    @property
+    def multisample(self):
+        """GL_MULTISAMPLE, on at first. It acts only on multisampled framebuffers (llvmpipe rasterizes per
+        sample when it is on and the framebuffer has samples, notes/llvmpipe-msaa.md section 2), which the
+        emulator does not make (samples=0 only): on every framebuffer here llvmpipe draws the same either way."""
+        return self._multisample
+
+    @multisample.setter
+    def multisample(self, value):
+        if value is not True and value is not False:
+            raise Error(f"ctx.multisample must be True or False, not {value!r}")
+        self._multisample = value
+
+    @property
+    def patch_vertices(self):
+        """GL_PATCH_VERTICES (3 at first; 1 to llvmpipe's GL_MAX_PATCH_VERTICES, 32). It acts only on PATCHES
+        draws, which need tessellation shaders: the emulator has neither (ctx.program refuses the shaders)."""
+        return self._patch_vertices
+
+    @patch_vertices.setter
+    def patch_vertices(self, value):
+        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or not 1 <= value <= 32:
+            raise Error(f"ctx.patch_vertices must be an integer from 1 to 32 (GL_MAX_PATCH_VERTICES), not {value!r}")
+        self._patch_vertices = int(value)
+
+    @property
+    def gc_mode(self):
+        """None, moderngl's default: objects live while referenced (moderngl then never deletes their GL objects,
+        so a texture or sampler dropped while bound stays bound, as here). 'auto' (moderngl deletes the GL object
+        of an object garbage-collected, unbinding it) and 'context_gc' (deleted at ctx.gc()) are refused;
+        another value is moderngl's ValueError."""
+        return None
+
+    @gc_mode.setter
+    def gc_mode(self, value):
+        if value not in (None, "context_gc", "auto"):
+            raise ValueError("Valid  gc modes:", [None, "context_gc", "auto"])    # moderngl's
+        if value is not None:
+            raise Error(f"ctx.gc_mode = {value!r}: deleting objects when they are garbage-collected (or at ctx.gc()) "
+                        "is not supported by the emulator (only None, the default)")
+
+    @property
+    def info(self):
+        """A few of GL's strings (llvmpipe's ctx.info has about a hundred limits more); read-only, as moderngl's."""
+        return self._info
+
+    @property
+    def includes(self):
+        """moderngl's sources for GLSL #include: Python shaders have no #include, so an entry is refused."""
+        return self._includes
+
+    @property
     def polygon_offset(self):
         """(factor, units) of glPolygonOffset; moderngl enables the offset whenever one is non-zero."""
         return self._polygon_offset
@@ -96,6 +179,42 @@ class Context(StrictAttributes):
         except (TypeError, ValueError):
             raise Error(f"ctx.polygon_offset: give (factor, units), not {value!r}") from None
         self._polygon_offset = (factor, units)
+
+    @property
+    def wireframe(self):
+        """glPolygonMode(GL_FRONT_AND_BACK, GL_LINE) when True: triangles are drawn as their edges, as llvmpipe's
+        draw module draws unfilled polygons (geometry/unfilled.py)."""
+        return self._wireframe
+
+    @wireframe.setter
+    def wireframe(self, value):
+        self._wireframe = bool(value)
+
+    @property
+    def point_size(self):
+        """glPointSize's value, as given (moderngl's getter reads it back): the size of points when
+        PROGRAM_POINT_SIZE is off, clamped to [0, 255] then (to 255 at most, and one pixel at least, when on)."""
+        return self._point_size
+
+    @point_size.setter
+    def point_size(self, value):
+        size = float(np.float32(value))
+        if not size > 0 and size == size:
+            raise Error(f"ctx.point_size must be greater than 0, not {value!r} (GL_INVALID_VALUE)")
+        self._point_size = size
+
+    @property
+    def line_width(self):
+        """glLineWidth's value, as given (moderngl reads it back unclamped): lines are round(width) pixels
+        across, the width clamped to [1, 255] (raster/lines.py)."""
+        return self._line_width
+
+    @line_width.setter
+    def line_width(self, value):
+        width = float(np.float32(value))
+        if not width > 0 and width == width:
+            raise Error(f"ctx.line_width must be greater than 0, not {value!r} (GL_INVALID_VALUE)")
+        self._line_width = width
 
     @property
     def provoking_vertex(self):
@@ -152,88 +271,116 @@ class Context(StrictAttributes):
     @property
     def scissor(self):
         """The bound framebuffer's scissor, as moderngl's ctx.scissor."""
-        return self.fbo.scissor if self.fbo is not None else None
+        return self._bound.scissor if self._bound is not None else None
 
     @scissor.setter
     def scissor(self, value):
-        if self.fbo is None:
-            raise Error("scissor: no framebuffer is bound (call fbo.use())")
-        self.fbo.scissor = value
+        if self._bound is None:
+            raise Error("ctx.scissor: no framebuffer is bound (call fbo.use())")
+        self._bound.scissor = value
 
     @property
     def viewport(self):
-        return self.fbo.viewport if self.fbo is not None else None
+        """The bound framebuffer's viewport, (x, y, width, height), as moderngl's ctx.viewport."""
+        return self._bound.viewport if self._bound is not None else None
 
     @viewport.setter
     def viewport(self, value):
-        if self.fbo is None:
-            raise Error("viewport: no framebuffer is bound (call fbo.use())")
-        value = tuple(int(v) for v in value)
-        self.fbo.viewport = (0, 0, *value) if len(value) == 2 else value
+        if self._bound is None:
+            raise Error("ctx.viewport: no framebuffer is bound (call fbo.use())")
+        self._bound.viewport = value
 
     # -- objects
-    def buffer(self, data=None, *, reserve=0, dynamic=False):
+    def buffer(self, data=None, reserve=0, dynamic=False):
         return Buffer(self, data, reserve, dynamic)
 
-    def program(self, *, vertex_shader, fragment_shader, geometry_shader=None, tess_control_shader=None,
-                tess_evaluation_shader=None, varyings=(), fragment_outputs=None, attributes=None):
-        if geometry_shader or tess_control_shader or tess_evaluation_shader:
-            raise Error("program: only vertex and fragment shaders are supported")
-        return Program(self, vertex_shader, fragment_shader)
+    def program(self, vertex_shader=None, fragment_shader=None, geometry_shader=None, tess_control_shader=None,
+                tess_evaluation_shader=None, task_shader=None, mesh_shader=None, varyings=(), fragment_outputs=None,
+                attributes=None, varyings_capture_mode="interleaved"):
+        """moderngl's ctx.program with Python shaders. The other stages, transform feedback (varyings, and a
+        transform program: fragment_shader None) and moderngl's remapping of attributes are refused;
+        fragment_outputs may only give the locations the outputs have anyway (the order they are returned in)."""
+        if varyings_capture_mode not in ("interleaved", "separate"):
+            raise ValueError("varyings_capture_mode must be interleaved or separate")    # as moderngl
+        for name, shader in (("geometry_shader", geometry_shader), ("tess_control_shader", tess_control_shader),
+                             ("tess_evaluation_shader", tess_evaluation_shader), ("task_shader", task_shader),
+                             ("mesh_shader", mesh_shader)):
+            if shader is not None:
+                raise Error(f"ctx.program({name}=...): only vertex and fragment shaders are supported by the "
+                            "emulator")
+        if vertex_shader is None:
+            raise Error("ctx.program: a vertex_shader is needed")
+        if fragment_shader is None:
+            raise Error("ctx.program(fragment_shader=None): a transform program (transform feedback) is not "
+                        "supported by the emulator")
+        if varyings not in ((), [], None):
+            raise Error(f"ctx.program(varyings={varyings!r}): transform feedback is not supported by the emulator")
+        if attributes is not None:
+            raise Error(f"ctx.program(attributes={attributes!r}): moderngl's renaming of attribute locations is not "
+                        "supported by the emulator (attributes are named by the vertex shader's parameters)")
+        program = Program(self, vertex_shader, fragment_shader)
+        locations = {v.name: i for i, v in enumerate(program._linked.fragment.colours)}
+        for name, location in dict(fragment_outputs or {}).items():
+            if locations.get(name, -1) != location:
+                raise Error(f"ctx.program(fragment_outputs={fragment_outputs!r}): {name!r} at location {location!r} "
+                            "is not supported by the emulator; its fragment outputs are at the locations of the "
+                            f"order they are returned in: {locations}")
+        return program
 
     def vertex_array(self, *args, **kwargs):
-        """vertex_array(program, content, index_buffer=None, index_element_size=4, *, mode=None), or
+        """vertex_array(program, content, index_buffer=None, index_element_size=4, skip_errors=False, mode=None), or
         moderngl's short form vertex_array(program, buffer, *attribute_names, index_buffer=None, ...)."""
         if len(args) > 2 and isinstance(args[1], Buffer):
             return self.simple_vertex_array(*args, **kwargs)
         return self._vertex_array(*args, **kwargs)
 
-    def _vertex_array(self, program, content, index_buffer=None, index_element_size=4, *, skip_errors=False,
+    def _vertex_array(self, program, content, index_buffer=None, index_element_size=4, skip_errors=False,
                       mode=None):
-        return VertexArray(self, program, content, index_buffer, index_element_size, mode)
+        """moderngl's: skip_errors=True skips the names the program has no attribute for (their bytes too)."""
+        return VertexArray(self, program, content, index_buffer, index_element_size, mode, skip_errors)
 
     def simple_vertex_array(self, program, buffer, *attributes, index_buffer=None, index_element_size=4,
                             mode=None):
         content = [(buffer, detect_format(program, attributes), *attributes)]
         return VertexArray(self, program, content, index_buffer, index_element_size, mode)
 
-    def renderbuffer(self, size, components=4, *, samples=0, dtype="f1"):
+    def renderbuffer(self, size, components=4, samples=0, dtype="f1"):
         return Renderbuffer(self, size, components, samples, dtype)
 
-    def depth_renderbuffer(self, size, *, samples=0):
+    def depth_renderbuffer(self, size, samples=0):
         return Renderbuffer(self, size, samples=samples, depth=True)
 
     def framebuffer(self, color_attachments=(), depth_attachment=None):
         return Framebuffer(self, color_attachments, depth_attachment)
 
-    def simple_framebuffer(self, size, components=4, *, samples=0, dtype="f1"):
+    def simple_framebuffer(self, size, components=4, samples=0, dtype="f1"):
         return Framebuffer(self, [self.renderbuffer(size, components, samples=samples, dtype=dtype)],
                            self.depth_renderbuffer(size, samples=samples))
 
-    def texture(self, size, components, data=None, *, samples=0, alignment=1, dtype="f1", internal_format=None,
+    def texture(self, size, components, data=None, samples=0, alignment=1, dtype="f1", internal_format=None,
                 renderbuffer=False):
         if internal_format is not None or renderbuffer:
             raise Error("texture: internal_format and renderbuffer are not supported by the emulator")
         return Texture(self, size, components, data, samples, alignment, dtype)
 
-    def texture_cube(self, size, components, data=None, *, alignment=1, dtype="f1", internal_format=None):
+    def texture_cube(self, size, components, data=None, alignment=1, dtype="f1", internal_format=None):
         if internal_format is not None:
             raise Error("texture_cube: internal_format is not supported by the emulator")
         return TextureCube(self, size, components, data, alignment, dtype)
 
-    def texture_array(self, size, components, data=None, *, alignment=1, dtype="f1"):
+    def texture_array(self, size, components, data=None, alignment=1, dtype="f1"):
         return TextureArray(self, size, components, data, alignment, dtype)
 
-    def texture3d(self, size, components, data=None, *, alignment=1, dtype="f1"):
+    def texture3d(self, size, components, data=None, alignment=1, dtype="f1"):
         return Texture3D(self, size, components, data, alignment, dtype)
 
-    def depth_texture(self, size, data=None, *, samples=0, alignment=4, renderbuffer=False):
+    def depth_texture(self, size, data=None, samples=0, alignment=4, renderbuffer=False):
         if renderbuffer:
             raise Error("depth_texture: renderbuffer=True is not supported by the emulator (use "
                         "ctx.depth_renderbuffer)")
         return DepthTexture(self, size, data, samples, alignment)
 
-    def depth_texture_cube(self, size, data=None, *, alignment=4):
+    def depth_texture_cube(self, size, data=None, alignment=4):
         return DepthTextureCube(self, size, data, alignment)
 
     def sampler(self, repeat_x=True, repeat_y=True, repeat_z=True, filter=None, anisotropy=1.0, compare_func="?",
@@ -287,6 +434,7 @@ class Context(StrictAttributes):
         if len(dst.color_attachments) != len(src.color_attachments):
             raise Error("copy_framebuffer: destination and source framebuffers have different number of color "
                         "attachments!")
+        self._flushed()
         width, height = min(src.width, dst.width), min(src.height, dst.height)
         for source, destination in zip(src.color_attachments, dst.color_attachments):
             framebuffer_blit(source, destination, width, height)
@@ -294,30 +442,53 @@ class Context(StrictAttributes):
             dst.depth_attachment.array[:height, :width] = src.depth_attachment.array[:height, :width]
         dst._written()
 
-    def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, *, viewport=None, color=None):
-        self.fbo.clear(red, green, blue, alpha, depth, viewport=viewport, color=color)
+    def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, viewport=None, color=None):
+        """Clears the bound framebuffer (moderngl's ctx.clear clears GL's bound one, whatever ctx.fbo says)."""
+        if self._bound is None:
+            raise Error("ctx.clear: no framebuffer is bound (call fbo.use())")
+        self._bound.clear(red, green, blue, alpha, depth, viewport=viewport, color=color)
 
     def finish(self):
-        pass
+        self._flushed()
+
+    def _flushed(self):
+        """llvmpipe's scene was flushed (a read-back, finish), or a clear drew a quad: the next draw computes its
+        draw regions again."""
+        self._regions_of = None
 
     def release(self):
         pass
 
     # -- drawing
     def _draw(self, vao, mode, vertices, first, instances):
-        fbo = self.fbo
+        fbo = self._bound
         if fbo is None:
             raise Error("render: no framebuffer is bound (call fbo.use())")
         if vertices == 0 or instances == 0:
             return
         if self._flags & RASTERIZER_DISCARD:
             return
-        if self.cull_face not in _CULL_FACES:
-            raise Error(f"cull_face must be 'back', 'front' or 'front_and_back', not {self.cull_face!r}")
-        if self.front_face not in ("ccw", "cw"):
-            raise Error(f"front_face must be 'ccw' or 'cw', not {self.front_face!r}")
         has_depth = fbo.depth_attachment is not None
         depth_range = _depth_range(self._depth_clamp_range)
+        primitive = primitive_assembly.primitive_of(mode)
+        wireframe = self._wireframe and primitive == constants.TRIANGLES
+        if wireframe:                        # the edges, drawn as lines
+            primitive = constants.LINES
+        points = primitive == constants.POINTS
+        program_point_size = bool(self._flags & constants.PROGRAM_POINT_SIZE)
+        regions = (id(fbo), tuple(fbo.viewport), self._scissor_box)
+        if regions != self._regions_of:
+            self._regions_of, self._regions_clip_to_viewport = regions, program_point_size
+        if points and program_point_size and self._point_size > WIDE_POINT_THRESHOLD:
+            raise Error(f"render: ctx.point_size {self._point_size} over {WIDE_POINT_THRESHOLD:g} with "
+                        "PROGRAM_POINT_SIZE: llvmpipe then draws points as the draw module's wide-point triangles, "
+                        "which the emulator does not")
+        if not points and any(v.name == "gl_PointCoord" for v in vao.program._linked.fragment.inputs):
+            raise Error("render: the fragment shader reads gl_PointCoord, which GL defines for points only "
+                        "(render(moderngl.POINTS))")
+        scissor = _pixel_box(self._scissor_box, fbo.size)
+        if primitive != constants.TRIANGLES and self._regions_clip_to_viewport:  # (triangles never pass it)
+            scissor = _within_viewport(scissor, fbo.viewport)
         state = PipelineState(
             viewport=tuple(fbo.viewport),
             depth_range=depth_range,
@@ -328,13 +499,19 @@ class Context(StrictAttributes):
             front_is_ccw=self.front_face == "ccw",
             depth_test=bool(self._flags & DEPTH_TEST) and has_depth,
             depth_function=depth_test.FUNCTIONS[self._depth_func],
-            depth_write=bool(fbo.depth_mask),
+            depth_write=self._depth_mask,
             color_write_masks=np.array([output_merge.write_mask(mask)
                                         for mask in self._color_masks[:len(fbo.color_attachments)]], np.uint32),
-            polygon_offset=self._polygon_offset != (0.0, 0.0),
+            # GL_POINTS get no offset; a line adds the offset slot, which its setup leaves 0 (fragment_loop)
+            polygon_offset=primitive == constants.LINES or (self._polygon_offset != (0.0, 0.0) and not points),
             offset_units=interpolation.depth_offset_units(self._polygon_offset[1]),
             offset_factor=np.float32(self._polygon_offset[0]),
-            scissor=_pixel_box(self._scissor_box, fbo.size),
+            scissor=scissor,
+            point_size=np.float32(self._point_size if program_point_size else min(max(self._point_size, 0.0), 255.0)),
+            per_vertex_point_size=program_point_size and vao.program._linked.vertex.writes_point_size,
+            line_width=fixed_line_width(self._line_width),
+            wireframe=wireframe,
+            wireframe_offset=wireframe and self._polygon_offset != (0.0, 0.0),
             blending=bool(self._flags & BLEND) and bool(fbo.color_attachments),
             blend_state=blending.blend_state(self._blend_func, self._blend_equation))
         depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
@@ -344,8 +521,8 @@ class Context(StrictAttributes):
         _check_outputs(program, layout, state)
         try:
             plan = vao._plan(mode, vertices, first, instances, state.first_provoking)
-            arguments = (program._kernels_for(layout), plan, program._draw_uniforms(), colors, fbo.size, depth,
-                         state)
+            arguments = (program._kernels_for(layout, primitive), plan, program._draw_uniforms(), colors, fbo.size,
+                         depth, state)
             if self.stage_times is None:
                 draw_triangles(*arguments)
             else:
@@ -357,6 +534,20 @@ class Context(StrictAttributes):
 
 
 _NO_DEPTH_CLAMP = (np.float32(0.0), np.float32(1.0))
+
+
+def _within_viewport(box, viewport_box):
+    """A pixel box within llvmpipe's viewport rectangle (lp_setup.c: x0 = (int)(tx - sx + 0.499f), x1 =
+    (int)(2 sx + (tx - sx) - 0.501f), ends included, in float32)."""
+    scale, translate = viewport_transform_constants(tuple(viewport_box))
+    bounds = []
+    for axis in (0, 1):
+        s, t = abs(scale[axis]), translate[axis]
+        low = int(np.float32(t - s) + np.float32(0.499))
+        high = int(np.float32(s * np.float32(2.0)) + np.float32(t - s) - np.float32(0.501))
+        bounds.append((low, high + 1))
+    (x0, x1), (y0, y1) = bounds
+    return np.array([max(box[0], x0), max(box[1], y0), min(box[2], x1), min(box[3], y1)], np.int32)
 
 
 def _depth_range(clamp_range):
@@ -408,13 +599,21 @@ def _pixel_box(scissor, size):
 
 
 def _drawn_flags(flags, what):
-    """The flags, if the emulator draws what each one enables (PROGRAM_POINT_SIZE acts on points only, which
-    the emulator refuses)."""
+    """The flags, if the emulator draws what each one enables."""
     flags = int(flags)
     unknown = flags & ~(BLEND | DEPTH_TEST | CULL_FACE | RASTERIZER_DISCARD | constants.PROGRAM_POINT_SIZE)
     if unknown:
         raise Error(f"ctx.{what}: unknown flag bits {unknown:#x} (moderngl's flags: {', '.join(constants.FLAGS)})")
     return flags
+
+
+class _NoIncludes(dict):
+    """ctx.includes: empty, and refusing entries (Python shaders have no #include to use them)."""
+
+    def _refuse(self, *args, **kwargs):
+        raise Error("ctx.includes: Python shaders have no #include, so the emulator does not support includes")
+
+    __setitem__ = update = setdefault = __ior__ = _refuse
 
 
 def create_context(debug=False, stage_timing=False):

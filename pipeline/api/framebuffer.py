@@ -17,7 +17,7 @@ _ALL = (True, True, True, True)
 
 
 class Framebuffer(StrictAttributes):
-    _PUBLIC = ("ctx", "viewport", "depth_mask", "extra")
+    _PUBLIC = ("ctx", "extra")
 
     def __init__(self, ctx, color_attachments=(), depth_attachment=None):
         if isinstance(color_attachments, (Renderbuffer, Texture)):
@@ -51,13 +51,39 @@ class Framebuffer(StrictAttributes):
         self.extra = None
         self._scissor, self._scissor_enabled = (0, 0, self.width, self.height), False
         self._color_masks = [_ALL] * len(color_attachments)
-        self.depth_mask = True
+        self._depth_mask = True
 
     color_attachments = property(lambda self: self._color_attachments)
     depth_attachment = property(lambda self: self._depth_attachment)
     size = property(lambda self: self._size)
     width = property(lambda self: self._size[0])
     height = property(lambda self: self._size[1])
+
+    @property
+    def viewport(self):
+        """(x, y, width, height), the whole framebuffer at first; draws into it use it."""
+        return self._viewport
+
+    @viewport.setter
+    def viewport(self, value):
+        try:
+            x, y, width, height = (int(v) for v in value)
+        except (TypeError, ValueError):
+            raise Error(f"framebuffer.viewport: give (x, y, width, height), not {value!r}") from None
+        self._viewport = (x, y, width, height)
+
+    @property
+    def depth_mask(self):
+        """Whether draws and clear() write the depth attachment (True at first)."""
+        return self._depth_mask
+
+    @depth_mask.setter
+    def depth_mask(self, value):
+        if value is not True and value is not False:       # moderngl's test, and its message
+            raise Error(f"the depth_mask must be a bool not {type(value).__name__}")
+        self._depth_mask = value
+        if self.ctx._bound is self:                    # moderngl calls glDepthMask at once if it is bound
+            self.ctx._depth_mask = value
 
     @property
     def layout(self):
@@ -80,7 +106,11 @@ class Framebuffer(StrictAttributes):
         if not masks or len(masks) > len(self._color_masks) or any(len(m) != 4 for m in masks):
             raise Error(f"framebuffer.color_mask: invalid color mask {value!r} (four booleans"
                         f"{', or one such per attachment' if len(self._color_masks) > 1 else ''})")
-        self._color_masks[:len(masks)] = masks      # moderngl 5.13 applies it at the next use() or clear()
+        self._color_masks[:len(masks)] = masks
+        # moderngl 5.13 applies it at once to the bound framebuffer if it has several attachments; one
+        # attachment's at the next use() or clear()
+        if len(self._color_masks) > 1 and self.ctx._bound is self:
+            self._use_color_masks()
 
     def _use_color_masks(self):
         """glColorMaski for each of its draw buffers, as moderngl's use() and clear() call it."""
@@ -103,7 +133,7 @@ class Framebuffer(StrictAttributes):
             if width < 0 or height < 0:
                 raise Error(f"framebuffer.scissor: a negative size {width}x{height} (GL_INVALID_VALUE)")
             self._scissor, self._scissor_enabled = (x, y, width, height), True
-        if self.ctx.fbo is self:                       # moderngl applies it at once to the bound framebuffer
+        if self.ctx._bound is self:                    # moderngl applies it at once to the bound framebuffer
             self.use_scissor()
 
     def use_scissor(self):
@@ -111,13 +141,13 @@ class Framebuffer(StrictAttributes):
         self.ctx._scissor_box = self._scissor if self._scissor_enabled else None
 
     def use(self):
-        self.ctx.fbo = self
+        self.ctx.fbo = self            # moderngl's record of it (ctx.fbo)...
+        self.ctx._bound = self         # ...and GL's binding, which draws and clears use
         self.use_scissor()
         self._use_color_masks()
+        self.ctx._depth_mask = self._depth_mask
 
-    def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, *, viewport=None, color=None):
-        if self.ctx._flags & RASTERIZER_DISCARD:       # Mesa's glClear does nothing then (main/clear.c)
-            return
+    def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, viewport=None, color=None):
         if color is not None:
             red, green, blue, alpha = (tuple(color) + (0.0, 0.0, 0.0, 0.0))[:4]
         # moderngl clears the viewport given (through the scissor), else the scissor's box if it is enabled
@@ -128,8 +158,23 @@ class Framebuffer(StrictAttributes):
             x, y, w, h = (0, 0, *box) if len(box) == 2 else box
             rows = slice(max(y, 0), max(min(y + h, self.height), 0))
             cols = slice(max(x, 0), max(min(x + w, self.width), 0))
-        # as moderngl: the framebuffer's colour masks reach GL at use() and at clear(), then stay
-        self._use_color_masks()
+        # GL state moderngl's clear() sets and leaves set, for the framebuffer bound too (moderngl.cpp
+        # MGLFramebuffer_clear): this framebuffer's colour masks (one attachment's with glColorMask, to every
+        # draw buffer; several with glColorMaski each), its depth mask, and its scissor if enabled (else, with a
+        # viewport given, the scissor test off)
+        if len(self._color_masks) == 1:
+            self.ctx._color_masks[:] = self._color_masks * len(self.ctx._color_masks)
+        else:
+            self._use_color_masks()
+        self.ctx._depth_mask = self._depth_mask
+        if self._scissor_enabled:
+            self.ctx._scissor_box = self._scissor
+        elif viewport is not None:
+            self.ctx._scissor_box = None
+        if self.ctx._flags & RASTERIZER_DISCARD:       # Mesa's glClear does nothing then (main/clear.c)
+            return
+        if box is not None or any(mask != _ALL for mask in self._color_masks):
+            self.ctx._flushed()   # st_Clear draws a quad with state of its own: draw regions computed afresh
         for attachment, mask in zip(self._color_attachments, self._color_masks):
             target = attachment.render_target
             values = _clear_value(target, (red, green, blue, alpha))
@@ -148,7 +193,8 @@ class Framebuffer(StrictAttributes):
             if isinstance(attachment, Texture):
                 attachment.version += 1
 
-    def read(self, viewport=None, components=3, *, attachment=0, alignment=1, dtype="f1", clamp=False):
+    def read(self, viewport=None, components=3, attachment=0, alignment=1, dtype="f1", clamp=False):
+        self.ctx._flushed()
         if viewport is None:
             x, y, w, h = 0, 0, self.width, self.height
         else:

@@ -11,7 +11,7 @@ from ..kernels import fragment_loop
 from ..sampling import texture_state
 from ..sampling.binding import UnitBindings
 from ..shading.types import SAMPLERS
-from .constants import MAX_TEXTURE_UNITS
+from .constants import MAX_TEXTURE_UNITS, TRIANGLES
 from .errors import Error, as_bytes
 from .strict import StrictAttributes
 
@@ -108,7 +108,7 @@ class Program(StrictAttributes):
         self.extra = None
         linked = link(vertex_shader, fragment_shader)
         self._linked = linked
-        self._compiled = {}       # colour attachment formats -> {fragment-loop variant: CompiledProgram}
+        self._compiled = {}       # (attachment formats, primitive) -> {fragment-loop variant: CompiledProgram}
         # compiled now for RGBA8 attachments, so that the shaders' errors are reported here, as GL links
         self._kernels = self._kernels_for((RGBA8,) * len(linked.fragment.colours))
         self._uniform_storage = {name: np.zeros(v.size, np.int32 if v.is_integer else np.float32)
@@ -132,14 +132,16 @@ class Program(StrictAttributes):
         for location, v in enumerate(linked.vertex.attributes):
             self._members[v.name] = Attribute(v.name, v, location)
 
-    def _kernels_for(self, layout):
-        """The drawing loop into colour attachments of the formats `layout` (a tuple of RenderTarget), and with
-        ctx.stage_times the loop variants that time the fused stages: compiled at the first draw into them."""
-        kernels = self._compiled.get(layout)
+    def _kernels_for(self, layout, primitive=TRIANGLES):
+        """The drawing loop of a primitive (TRIANGLES, POINTS or LINES) into colour attachments of the formats
+        `layout` (a tuple of RenderTarget), and with ctx.stage_times the loop variants that time the fused
+        stages: compiled at the first such draw."""
+        kernels = self._compiled.get((layout, primitive))
         if kernels is None:
             variants = fragment_loop.STAGES if self.ctx.stage_times is not None else (fragment_loop.DRAW,)
-            kernels = self._compiled[layout] = {
-                variant: compile_program(self._linked, debug=self.ctx.debug, variant=variant, layout=layout)
+            kernels = self._compiled[layout, primitive] = {
+                variant: compile_program(self._linked, debug=self.ctx.debug, variant=variant, layout=layout,
+                                         primitive=primitive)
                 for variant in variants}
         return kernels
 
@@ -150,7 +152,7 @@ class Program(StrictAttributes):
             return self._uniform_arrays
         stages = [list(arrays) for arrays in self._uniform_arrays]
         builtins = self._kernels[fragment_loop.DRAW].builtins
-        fbo = self.ctx.fbo
+        fbo = self.ctx._bound
         attached = tuple(fbo.color_attachments) + (fbo.depth_attachment,) if fbo is not None else ()
         for stage, i, variable in self._sampler_uniforms:
             unit = int(self._uniform_storage[variable.name][0])
@@ -163,15 +165,15 @@ class Program(StrictAttributes):
             stages[stage][i] = view
         return tuple(tuple(arrays) for arrays in stages)
 
-    def __getitem__(self, name):
+    def __getitem__(self, key):
         try:
-            return self._members[name]
+            return self._members[key]
         except KeyError:
-            raise KeyError(f"program has no uniform or attribute {name!r} "
+            raise KeyError(f"program has no uniform or attribute {key!r} "
                            f"(it has: {', '.join(self._members) or 'none'})") from None
 
-    def __setitem__(self, name, value):
-        self[name].value = value
+    def __setitem__(self, key, value):
+        self[key].value = value
 
     def __contains__(self, name):
         return name in self._members
@@ -179,8 +181,14 @@ class Program(StrictAttributes):
     def __iter__(self):
         return iter(self._members)
 
-    def get(self, name, default):
-        return self._members.get(name, default)
+    def get(self, key, default):
+        return self._members.get(key, default)
+
+    # as moderngl's for a program with a fragment shader and no geometry shader (the only kind made here)
+    is_transform = property(lambda self: False)
+    geometry_input = property(lambda self: None)
+    geometry_output = property(lambda self: None)
+    geometry_vertices = property(lambda self: 0)
 
     def release(self):
         pass

@@ -16,8 +16,10 @@ class Renderbuffer(StrictAttributes):
         width, height = size
         if width < 0 or height < 0:
             raise Error(f"renderbuffer: size must not be negative, got {size}")
-        if samples not in (0, 1):
-            raise Error("renderbuffer: multisampling is not supported yet")
+        if samples != 0:     # llvmpipe makes samples 1, 2 and 4 all 4x MSAA (notes/llvmpipe-msaa.md section 1)
+            raise Error(f"{'depth_renderbuffer' if depth else 'renderbuffer'}: samples={samples!r}: multisampled "
+                        "renderbuffers are not supported by the emulator yet (only samples=0; llvmpipe makes "
+                        "samples 1, 2 and 4 all 4x)")
         self.ctx = ctx
         self.extra = None
         self._size = (int(width), int(height))

@@ -91,6 +91,7 @@ class Texture(TextureBase):
         self._changed()
 
     def read(self, level=0, alignment=1):
+        self.ctx._flushed()
         self._touched()
         self._check_level(level, "texture.read")
         check_alignment(alignment, "texture.read")

@@ -5,6 +5,7 @@ from ..draw import DrawPlan
 from ..geometry import primitive_assembly
 from ..geometry.vertex_fetch import BufferFormat, Field, FormatError, parse_format, vertex_sequence
 from .buffer import Buffer
+from . import constants
 from .constants import TRIANGLES
 from .errors import Error
 from .program import Attribute, Program
@@ -19,13 +20,14 @@ class _Binding:
 
 
 class VertexArray(StrictAttributes):
-    _PUBLIC = ("ctx", "mode", "instances", "extra")
+    _PUBLIC = ("ctx", "mode", "extra")
     # read-only, as moderngl's (the kept draw plan depends on them)
     program = property(lambda self: self._program)
     index_buffer = property(lambda self: self._index_buffer)
     index_element_size = property(lambda self: self._index_element_size)
 
-    def __init__(self, ctx, program, content, index_buffer=None, index_element_size=4, mode=None):
+    def __init__(self, ctx, program, content, index_buffer=None, index_element_size=4, mode=None,
+                 skip_errors=False):
         if not isinstance(program, Program):
             raise Error(f"vertex_array: expected a Program, got {type(program).__name__}")
         if index_element_size not in (1, 2, 4):
@@ -38,19 +40,23 @@ class VertexArray(StrictAttributes):
         self._index_buffer = index_buffer
         self._index_element_size = index_element_size
         self.mode = TRIANGLES if mode is None else mode
-        self.instances = 1
+        self._instances = 1
         self._cached_plan = None
         self._bindings = {}
+        formats = []                                 # (buffer, its format), one per content entry
         for entry in content:
             if len(entry) < 3:
                 raise Error(f"vertex_array: content entry {entry!r} needs (buffer, format, attribute names...)")
             buffer, format_text, *names = entry
             if not isinstance(buffer, Buffer):
                 raise Error(f"vertex_array: {type(buffer).__name__} is not a Buffer")
+            if format_text is None:                  # moderngl detects it from the attributes' types
+                format_text = detect_format(program, names)
             try:
                 fmt = parse_format(format_text)
             except FormatError as error:
                 raise Error(str(error)) from None
+            formats.append((buffer, fmt))
             if len(fmt.fields) != len(names):
                 raise Error(f"vertex_array: format {format_text!r} describes {len(fmt.fields)} attributes "
                             f"but {len(names)} names were given ({', '.join(names)})")
@@ -58,6 +64,8 @@ class VertexArray(StrictAttributes):
                 raise Error(f"vertex_array: buffer of {buffer.size} bytes is not a whole number of "
                             f"{fmt.stride}-byte elements of format {format_text!r}")
             for name, field in zip(names, fmt.fields):
+                if name not in program._attributes and skip_errors:
+                    continue                         # moderngl: its bytes are skipped, nothing bound
                 if name not in program._attributes:
                     raise Error(f"vertex_array: the program has no attribute {name!r} "
                                 f"(its attributes: {', '.join(program._attributes) or 'none'})")
@@ -72,13 +80,27 @@ class VertexArray(StrictAttributes):
         if missing:
             raise Error(f"vertex_array: no buffer provides the attribute(s) {', '.join(map(repr, missing))} "
                         "that the vertex shader reads")
+        self._vertices = _detected_vertices(formats, index_buffer, index_element_size)
 
     @property
     def vertices(self):
-        if self.index_buffer is not None:
-            return self.index_buffer.size // self.index_element_size
-        counts = [b.buffer.size // b.format.stride for b in self._bindings.values() if b.format.divisor == 0]
-        return min(counts) if counts else 0
+        """What render() draws by default: counted when the vertex array was made, as moderngl counts it (the
+        index buffer's entries, else the fewest vertices of the per-vertex buffers; -1 if it cannot tell), and
+        settable, as there. Later changes to the buffers' sizes do not change it."""
+        return self._vertices
+
+    @vertices.setter
+    def vertices(self, value):
+        self._vertices = int(value)
+
+    @property
+    def instances(self):
+        """The instances render() draws by default (1 at first)."""
+        return self._instances
+
+    @instances.setter
+    def instances(self, value):
+        self._instances = int(value)
 
     def _plan(self, mode, vertices, first, instances, first_provoking):
         """The draw's plan (draw.DrawPlan), kept while the buffers and the arguments stay the same."""
@@ -91,18 +113,43 @@ class VertexArray(StrictAttributes):
             self._cached_plan = (key, plan)
         return self._cached_plan[1]
 
-    def render(self, mode=None, vertices=-1, *, first=0, instances=-1):
+    def render(self, mode=None, vertices=-1, first=0, instances=-1):
         mode = self.mode if mode is None else mode
+        if vertices < 0 and self.vertices < 0:
+            raise Error("render: cannot detect the number of vertices (as moderngl: give vertices=, or a per-vertex "
+                        "buffer first in the content)")
         vertices = self.vertices if vertices < 0 else vertices
         instances = self.instances if instances < 0 else instances
-        if mode not in primitive_assembly.TRIANGLE_MODES:
-            raise Error(f"render: mode {mode} is not supported yet (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)")
+        if mode not in primitive_assembly.DRAWN_MODES:
+            name = next((n for n in constants.MODES if getattr(constants, n) == mode), None)
+            if name is None:
+                raise Error(f"render: {mode!r} is not a primitive mode ({', '.join(constants.MODES)})")
+            if name.endswith("ADJACENCY"):
+                raise Error(f"render: {name} needs a geometry shader, which the emulator does not have (GL: "
+                            "GL_INVALID_OPERATION without one)")
+            raise Error(f"render: {name} is not drawn by the emulator yet (POINTS, TRIANGLES, TRIANGLE_STRIP and "
+                        "TRIANGLE_FAN are)")
         if first < 0:
             raise Error(f"render: first must not be negative ({first})")
         self.ctx._draw(self, mode, vertices, first, instances)
 
     def release(self):
         pass
+
+
+def _detected_vertices(formats, index_buffer, index_element_size):
+    """moderngl's count of a vertex array's vertices (MGLContext_vertex_array): the index buffer's entries, else
+    the first content entry's vertices if it is per vertex, then the fewest of the later per-vertex entries' (if
+    the first is per instance the count stays -1: moderngl's render() then cannot detect it)."""
+    if index_buffer is not None:
+        return index_buffer.size // index_element_size
+    count = -1
+    for i, (buffer, fmt) in enumerate(formats):
+        if fmt.divisor:
+            continue
+        if i == 0 or count > buffer.size // fmt.stride:
+            count = buffer.size // fmt.stride
+    return count
 
 
 def detect_format(program, names):

@@ -335,8 +335,9 @@ class _Function:
         if self.kind == "helper":
             return [f"{pad}return;" if node.value is None else f"{pad}return {self.expression(node.value)};"]
         values = node.value.elts if isinstance(node.value, ast.Tuple) else [node.value]
-        names = self.stage.colours if self.kind == "fragment" else \
-            ["gl_Position", *(v.name for v in self.stage.interface.outputs)]
+        names = self.stage.colours if self.kind == "fragment" else ["gl_Position", *(
+            ["gl_PointSize"] if self.stage.interface.writes_point_size else []),
+            *(v.name for v in self.stage.interface.outputs)]
         return [*(f"{pad}{name} = {self.expression(value)};" for name, value in zip(names, values)
                   if name not in self.direct), f"{pad}return;"]
 

@@ -1,7 +1,8 @@
 """A shader's interface, read from its signature: positional parameters are inputs (vertex attributes, or
 varyings for a fragment shader, or the stage's built-ins), keyword-only parameters are uniforms, and a
 vertex shader's return annotation names its varyings, e.g. `-> {"v_color": vec3, "v_id": flat(vec2)}`; it
-returns (gl_Position, *varyings) in that order. A fragment shader returns its colour (a vec4, or a float,
+returns (gl_Position, *varyings) in that order, or (gl_Position, gl_PointSize, *varyings) when the annotation
+names `"gl_PointSize": float` first. A fragment shader returns its colour (a vec4, or a float,
 vec2 or vec3, or an int or uint vector for an integer attachment, as annotated), or with several outputs names
 them, `-> {"f_color": vec4, "f_normal": vec3}`, and returns them in that order: locations 0, 1, ..."""
 import ast
@@ -17,7 +18,7 @@ from .errors import ShaderCompileError
 # The built-in inputs each stage may take as parameters, with their GLSL types (GLSL 3.30 section 7.1).
 BUILTIN_INPUTS = {
     "vertex": {"gl_VertexID": "int", "gl_InstanceID": "int"},
-    "fragment": {"gl_FragCoord": "vec4", "gl_FrontFacing": "bool"},
+    "fragment": {"gl_FragCoord": "vec4", "gl_FrontFacing": "bool", "gl_PointCoord": "vec2"},
 }
 
 # Calls a straight-line fragment shader may make: cheap arithmetic, the same work in every SIMD lane.
@@ -64,6 +65,7 @@ class ShaderInterface:
     uniforms: list = field(default_factory=list)        # Variables
     outputs: list = field(default_factory=list)         # vertex: the varyings after gl_Position
     colours: list = field(default_factory=list)         # fragment: its outputs (location 0, 1, ...) as Variables
+    writes_point_size: bool = False                     # vertex: returns gl_PointSize after gl_Position
 
     @property
     def builtins(self):
@@ -206,8 +208,14 @@ def describe(function, kind):
         returned = annotations.get("return", {})
         if not isinstance(returned, dict):
             raise ShaderCompileError(f"{where}: annotate the varyings as a dict, e.g. -> {{'v_color': vec3}}")
+        names = [name for name in returned if name != "gl_Position"]
+        if "gl_PointSize" in names:
+            if names[0] != "gl_PointSize" or shading_types.type_name_of(returned["gl_PointSize"]) != "float":
+                raise ShaderCompileError(f"{where}: gl_PointSize is a float, named first after gl_Position: "
+                                         "-> {'gl_PointSize': float, 'v_color': vec3} returns (position, size, colour)")
+            interface.writes_point_size = True
         for name, annotation in returned.items():
-            if name == "gl_Position":
+            if name in ("gl_Position", "gl_PointSize"):
                 continue
             interpolation = "smooth"
             if isinstance(annotation, Qualified):

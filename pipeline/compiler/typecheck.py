@@ -337,10 +337,10 @@ class _Checker:
             self.types.returns = result
         else:
             if not _always_returns(self.tree.body):
-                what = "gl_Position and its varyings" if self.kind == "vertex" else \
+                what = f"{', '.join(_vertex_results(self.interface))}" if self.kind == "vertex" else \
                     f"{_outputs_described(self.interface)} (or discard())"
                 raise self.error(self.tree.body[-1].end_lineno, f"must return {what} at the end")
-            self.types.returns = ("vec4", *(v.type for v in self.interface.outputs)) if self.kind == "vertex" \
+            self.types.returns = tuple(_vertex_results(self.interface).values()) if self.kind == "vertex" \
                 else self.interface.returns
         return self.types
 
@@ -578,8 +578,8 @@ class _Checker:
         if self.kind == "fragment":
             names, expected = [v.name for v in colours], [v.type for v in colours]
         else:
-            names = ["gl_Position", *(v.name for v in self.interface.outputs)]
-            expected = ["vec4", *(v.type for v in self.interface.outputs)]
+            results = _vertex_results(self.interface)
+            names, expected = list(results), list(results.values())
         if len(values) != len(names):
             raise self.error(node.lineno, f"returns {len(values)} value{'s' * (len(values) != 1)}, but its annotation "
                                           f"makes it return {len(names)}: {', '.join(names)}")
@@ -993,6 +993,13 @@ def _constant_int(node):
     if isinstance(node, ast.Constant) and type(node.value) is int:
         return node.value
     return None
+
+
+def _vertex_results(interface):
+    """What a vertex shader returns, in order: {name: type} of gl_Position, gl_PointSize if it writes it, its
+    varyings."""
+    return {"gl_Position": "vec4", **({"gl_PointSize": "float"} if interface.writes_point_size else {}),
+            **{v.name: v.type for v in interface.outputs}}
 
 
 def _outputs_described(interface):

@@ -64,7 +64,7 @@ def interpolate_vertex(dst, j, src, start, end, t, modes):
             new_coord = dst[j, k] / dst[j, 3]
             t_screen = (new_coord - start_coord) / (end_coord - start_coord)
             break
-    for c in range(4, src.shape[1]):
+    for c in range(4, 4 + len(modes)):    # (columns after the varyings: unfilled.py's edge flags)
         tc = t_screen if modes[c - 4] == NOPERSPECTIVE else t
         dst[j, c] = src[start, c] + tc * (src[end, c] - src[start, c])
 
@@ -73,7 +73,13 @@ def interpolate_vertex(dst, j, src, start, end, t, modes):
 def clip_polygon(poly, origin, n, mask, scratch, scratch_origin, modes):
     """Clip the n-vertex polygon in `poly` (rows: x y z w varyings...) against the planes in `mask`.
     `origin[i]` is the input vertex a row came from, or -1 for a new one. Returns the vertex count,
-    with the result in `poly` / `origin` again; 0 when a NaN or infinite distance discards it."""
+    with the result in `poly` / `origin` again; 0 when a NaN or infinite distance discards it.
+
+    Rows may carry two more columns after the varyings, the edge flags of unfilled.py (draw_pipe_clip.c
+    l.485-494): the flag of the polygon edge that starts at the row, which a new row takes from the row before
+    it, and the vertex's own, false for a row made where the polygon goes out of a plane (an edge along a
+    frustum plane is not drawn), the row before's where it comes in."""
+    flagged = poly.shape[1] > 4 + len(modes)
     src, src_origin, dst, dst_origin = poly, origin, scratch, scratch_origin
     swapped = False
     for plane in range(6):
@@ -110,6 +116,9 @@ def clip_polygon(poly, origin, n, mask, scratch, scratch_origin, modes):
                         interpolate_vertex(dst, out, src, i - 1, i, -d_prev / denom, modes)
                     else:
                         interpolate_vertex(dst, out, src, i, i - 1, d / denom, modes)
+                if flagged:
+                    dst[out, -2] = src[i - 1, -2]
+                    dst[out, -1] = 0.0 if d < 0 else src[i - 1, -1]
                 dst_origin[out] = -1
                 out += 1
             d_prev = d
@@ -245,3 +254,76 @@ def clip_triangles(positions, window, varyings, triangles, codes, through_pipeli
             n_out += 1
     return (out_positions[:n_out_vertices], out_window[:n_out_vertices], out_varyings[:n_out_vertices],
             out_triangles[:n_out], out_through_pipeline[:n_out])
+
+
+@kernel
+def clip_lines(positions, window, varyings, lines, codes, modes, scale, translate, first_provoking):
+    """Clip every line (rows (v0, v1, v1)) as draw_pipe_clip.c clip_line does: each end outside a plane
+    moves to the largest t of the planes it is outside of, interpolated from the two original ends, its window
+    position computed in C (viewport.window_of_clipped_vertex), its flat varyings the provoking vertex's. A
+    line wholly outside one plane, or whose t0 + t1 reaches 1, is dropped. Returns (window, varyings, lines)."""
+    n_vertices, n_varyings = varyings.shape
+    n_new = 0
+    for t in range(lines.shape[0]):
+        if (codes[lines[t, 0]] | codes[lines[t, 1]]) != 0:
+            n_new += 2
+    if n_new == 0:
+        return window, varyings, lines
+    width = 4 + n_varyings
+    out_window = np.empty((n_vertices + n_new, 4), np.float32)
+    out_varyings = np.empty((n_vertices + n_new, n_varyings), np.float32)
+    out_window[:n_vertices] = window
+    out_varyings[:n_vertices] = varyings
+    out_lines = np.empty_like(lines)
+    ends = np.empty((2, width), np.float32)
+    new = np.empty((1, width), np.float32)
+    n_out_vertices, n_out = n_vertices, 0
+    for t in range(lines.shape[0]):
+        a, b = lines[t, 0], lines[t, 1]
+        code_a, code_b = codes[a], codes[b]
+        if (code_a | code_b) == 0:
+            out_lines[n_out] = lines[t]
+            n_out += 1
+            continue
+        if code_a & code_b:
+            continue
+        for k, v in enumerate((a, b)):
+            for col in range(4):
+                ends[k, col] = positions[v, col]
+            for col in range(n_varyings):
+                ends[k, 4 + col] = varyings[v, col]
+        t0 = t1 = np.float32(0.0)
+        dropped = False
+        for plane in range(6):
+            if not ((code_a | code_b) >> plane) & 1:
+                continue
+            d0, d1 = plane_distance(ends, 0, plane), plane_distance(ends, 1, plane)
+            if not (np.isfinite(d0) and np.isfinite(d1)):
+                dropped = True
+                break
+            if d1 < 0:
+                t = d1 / (d1 - d0)
+                t1 = t1 if t1 > t else t
+            if d0 < 0:
+                t = d0 / (d0 - d1)
+                t0 = t0 if t0 > t else t
+            if t0 + t1 >= 1:
+                dropped = True
+                break
+        if dropped:
+            continue
+        provoking = a if first_provoking else b
+        out_lines[n_out, 0], out_lines[n_out, 1] = a, b
+        for k in range(2):
+            if (code_a if k == 0 else code_b) == 0:
+                continue
+            interpolate_vertex(new, 0, ends, k, 1 - k, t0 if k == 0 else t1, modes)
+            window_of_clipped_vertex(out_window, n_out_vertices, new[0, 0], new[0, 1], new[0, 2], new[0, 3],
+                                     scale, translate)
+            for col in range(n_varyings):
+                out_varyings[n_out_vertices, col] = varyings[provoking, col] if modes[col] == FLAT else new[0, 4 + col]
+            out_lines[n_out, k] = n_out_vertices
+            n_out_vertices += 1
+        out_lines[n_out, 2] = out_lines[n_out, 1]
+        n_out += 1
+    return out_window[:n_out_vertices], out_varyings[:n_out_vertices], out_lines[:n_out]

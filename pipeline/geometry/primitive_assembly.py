@@ -6,12 +6,29 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..api.constants import TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES
+from ..api.constants import LINE_LOOP, LINE_STRIP, LINES, POINTS, TRIANGLE_FAN, TRIANGLE_STRIP, TRIANGLES
 
 TRIANGLE_MODES = (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)
+LINE_MODES = (LINES, LINE_STRIP, LINE_LOOP)
+DRAWN_MODES = (POINTS,) + LINE_MODES + TRIANGLE_MODES
+
+
+def primitive_of(mode: int) -> int:
+    """What a mode draws: POINTS, LINES or TRIANGLES."""
+    return POINTS if mode == POINTS else LINES if mode in LINE_MODES else TRIANGLES
 
 
 def triangle_count(mode: int, count: int) -> int:
+    """The primitives of a draw of `count` vertices: triangles, lines (each a row (v0, v1, v1) below) or
+    points (a row (v, v, v))."""
+    if mode == POINTS:
+        return count
+    if mode == LINES:
+        return count // 2
+    if mode == LINE_STRIP:
+        return max(count - 1, 0)
+    if mode == LINE_LOOP:
+        return count if count >= 2 else 0
     return count // 3 if mode == TRIANGLES else max(count - 2, 0)
 
 
@@ -21,6 +38,14 @@ def triangle_order(mode: int, count: int, first: int = 0, last: int | None = Non
     llvmpipe's setup receives them under the last-vertex convention or (first_provoking) the first."""
     last = triangle_count(mode, count) if last is None else last
     k = np.arange(first, last, dtype=np.int64)
+    if mode == POINTS:           # a point as a row of its one vertex, so that points travel as triangles do
+        return np.repeat(k[:, None], 3, axis=1)
+    if mode in LINE_MODES:       # lines (2k, 2k+1); strips (k, k+1), a loop closed by (n-1, 0) (lp_setup_vbuf.c)
+        start = 2 * k if mode == LINES else k
+        end = start + 1
+        if mode == LINE_LOOP:
+            end = np.where(end == count, 0, end)
+        return np.stack([start, end, end], axis=1)
     if mode == TRIANGLES:
         return (3 * k[:, None] + np.arange(3)).reshape(-1, 3)
     if mode == TRIANGLE_STRIP:
@@ -62,6 +87,7 @@ class Segments:
     count: int              # segments
     per_segment: int        # triangles per segment
     whole_range: tuple | None = None   # vsplit_primitive: one segment fetching every id in [low, high]
+    primitives: int = 0                # of the draw
 
     def fetched(self, s):
         if self.whole_range is not None:
@@ -71,6 +97,10 @@ class Segments:
         if self.mode == TRIANGLES:
             start = 3 * self.per_segment * s
             return self.sequence[start:start + 3 * self.per_segment]
+        if self.mode == POINTS or self.mode in LINE_MODES:   # the vertices of its primitives
+            first = self.per_segment * s
+            rows = triangle_order(self.mode, len(self.sequence), first, min(first + self.per_segment, self.primitives))
+            return self.sequence[np.unique(rows)]
         start = self.per_segment * s  # strips and fans roll back two vertices between segments
         ids = self.sequence[start:start + self.per_segment + 2]
         return np.concatenate([ids, self.sequence[:1]]) if self.mode == TRIANGLE_FAN else ids
@@ -89,7 +119,7 @@ def segments(mode: int, sequence: np.ndarray, indexed: bool, element_size: int,
         limit = INDEXED_SEGMENT
     else:
         limit = INDEXED_SEGMENT if indexed else LINEAR_SEGMENT
-    per_segment = limit // 3 if mode == TRIANGLES else limit - 2
+    per_segment = limit // 3 if mode == TRIANGLES else limit if mode == POINTS or mode in LINE_MODES else limit - 2
     if n_triangles <= per_segment:
-        return Segments(mode, sequence, 1, max(n_triangles, 1))
-    return Segments(mode, sequence, -(-n_triangles // per_segment), per_segment)
+        return Segments(mode, sequence, 1, max(n_triangles, 1), primitives=n_triangles)
+    return Segments(mode, sequence, -(-n_triangles // per_segment), per_segment, primitives=n_triangles)

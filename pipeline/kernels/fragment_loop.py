@@ -22,6 +22,7 @@ shading, the depth test; fragment: the shader, without writes). The drawing vari
 """
 from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
 from ..shading.types import component_type
+from ..api.constants import LINES, POINTS, TRIANGLES
 from ..fragment.render_targets import RGBA8
 from .interface import check_template, component_name, user_name
 from .vertex_loop import uniform_loads
@@ -54,6 +55,20 @@ def run_fragment_part(part_index, {parameters}):
         span_alive = np.empty(width, np.bool_)
 {span_arrays}
         for t in range(triangles.shape[0]):
+{primitive_setup}
+            planes_ready = False
+            z_a0 = z_dadx = z_dady = w_a0 = w_dadx = w_dady = z_offset = zero
+{plane_defaults}
+            for band in range(py_first >> BAND_BITS, (py_last >> BAND_BITS) + 1):
+                if band % n_threads != part{setup_only_skip}:
+                    continue
+{rows}
+    restore_fp_state(fp_state)
+''')
+
+
+# Triangle setup: culls, snapping, the fill rule's edge functions, the pixel bounds (lp_setup_tri.c).
+TRIANGLE_SETUP = check_template('''
             i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
             nonfinite = zero  # x - x is 0 for a finite x, NaN for an infinite or NaN one
             for i in (i0, i1, i2):
@@ -94,14 +109,49 @@ def run_fragment_part(part_index, {parameters}):
             px_first, px_last = max(px_first, scissor[0]), min(px_last, scissor[2] - 1)
             if px_first > px_last:
                 continue
-            planes_ready = False
-            z_a0 = z_dadx = z_dady = w_a0 = w_dadx = w_dady = z_offset = zero
-{plane_defaults}
-            for band in range(py_first >> BAND_BITS, (py_last >> BAND_BITS) + 1):
-                if band % n_threads != part{setup_only_skip}:
-                    continue
-{rows}
-    restore_fp_state(fp_state)
+''')
+
+
+# Point setup: the covered square (raster/points.py, lp_setup_point.c); a point is always front facing.
+POINT_SETUP = check_template('''
+            i0 = i1 = i2 = provoking = triangles[t, 0]
+            point_x, point_y = window[i0, 0], window[i0, 1]
+            if point_x - point_x != zero or point_y - point_y != zero:  # not finite: nothing is drawn
+                continue
+            point_width = fixed_width(point_sizes[i0] if per_vertex_point_size else point_size)
+            px_first, px_last, py_first, py_last = point_square(point_x, point_y, point_width, scissor)
+            if px_first > px_last or not owns_rows(part, n_threads, py_first, py_last):
+                continue
+            front_facing = True
+''')
+
+
+# Line setup: the quad of raster/lines.py (lp_setup_line.c), its four edges with the triangles' fill rule; a
+# line's flat varyings are its first or second vertex's, and it is always front facing.
+LINE_SETUP = check_template('''
+            i0, i1 = triangles[t, 0], triangles[t, 1]
+            i2 = i1
+            nonfinite = zero
+            for c in range(4):
+                nonfinite += (window[i0, c] - window[i0, c]) + (window[i1, c] - window[i1, c])
+            if nonfinite != zero:
+                continue
+            provoking = i0 if first_provoking else i1
+            (drawn, qx0, qx1, qx2, qx3, qy0, qy1, qy2, qy3, info_dx, info_dy,
+             ooa) = line_setup(window[i0, 0], window[i0, 1], window[i1, 0], window[i1, 1], line_width)
+            if not drawn:
+                continue
+            py_first, py_last = quad_bounds(qy0, qy1, qy2, qy3, scissor[1], scissor[3] - 1)
+            if not owns_rows(part, n_threads, py_first, py_last):
+                continue
+            px_first, px_last = quad_bounds(qx0, qx1, qx2, qx3, scissor[0], scissor[2] - 1)
+            if px_first > px_last:
+                continue
+            c0, dcdx0, dcdy0 = edge_setup(qx0, qy0, qx1, qy1)
+            c1, dcdx1, dcdy1 = edge_setup(qx1, qy1, qx2, qy2)
+            c2, dcdx2, dcdy2 = edge_setup(qx2, qy2, qx3, qy3)
+            c3, dcdx3, dcdy3 = edge_setup(qx3, qy3, qx0, qy0)
+            front_facing = line_facing[t]  # a wireframe triangle's face; other lines are front facing
 ''')
 
 
@@ -125,10 +175,35 @@ PLANES = check_template('''
 ''')
 
 
+# A point's planes: constant ones of the vertex's values (a smooth varying's times w0, divided by it again per
+# pixel), and gl_PointCoord's across the square (lp_setup_point.c setup_point_coefficients).
+POINT_PLANES = check_template('''
+                    if not planes_ready:
+                        planes_ready = True
+                        w0 = window[i0, 3]
+                        z_a0, w_a0 = window[i0, 2], w0
+{plane_setup}
+{stop_after_setup}
+''')
+
+
+# A line's planes, along its major axis (raster/lines.py line_plane); z adds the offset slot, which line setup
+# leaves 0 (lp_bld_interp.c), so z_offset stays zero.
+LINE_PLANES = check_template('''
+                    if not planes_ready:
+                        planes_ready = True
+                        x0, y0 = window[i0, 0], window[i0, 1]
+                        z_a0, z_dadx, z_dady = line_plane(window[i0, 2], window[i1, 2], x0, y0, info_dx, info_dy, ooa)
+                        w_a0, w_dadx, w_dady = line_plane(window[i0, 3], window[i1, 3], x0, y0, info_dx, info_dy, ooa)
+{plane_setup}
+{stop_after_setup}
+''')
+
+
 # The fragment stage row by row: each covered span's depth and varyings as arrays, then the shader.
 ROWS = check_template('''
                 for py in range(max(py_first, band << BAND_BITS), min(py_last, ((band + 1) << BAND_BITS) - 1) + 1):
-                    first, last = row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, px_first, px_last)
+                    first, last = {span_of_py}
                     if first > last{setup_only_empty}:
                         continue
 {planes}
@@ -158,11 +233,9 @@ QUAD_ROWS = check_template('''
                     first0, last0 = 1, 0
                     first1, last1 = 1, 0
                     if py >= py_first:
-                        first0, last0 = row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py,
-                                                 px_first, px_last)
+                        first0, last0 = {span_of_py}
                     if py + 1 <= band_last:
-                        first1, last1 = row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py + 1,
-                                                 px_first, px_last)
+                        first1, last1 = {span_of_next_py}
                     if first0 > last0 and first1 > last1{setup_only_empty}:
                         continue
 {planes}
@@ -233,10 +306,24 @@ SHADE_FRAGMENTS = check_template('''
 ''')
 
 
-def _plane_code(program):
-    """Source for each varying component k: its default, its plane setup, its span array and values."""
+def _interpolated(program, primitive):
+    """Each interpolated component's mode: the varyings', then for a point draw whose shader reads
+    gl_PointCoord its s and t (perspective, with planes of their own)."""
+    modes = list(program.interpolation_modes)
+    return modes + [SMOOTH, SMOOTH] if primitive == POINTS and _reads_point_coord(program) else modes
+
+
+def _reads_point_coord(program):
+    return any(v.name == "gl_PointCoord" for v in program.fragment.inputs)
+
+
+def _plane_code(program, primitive):
+    """Source for each interpolated component k (_interpolated): its default, its plane setup (a triangle's,
+    a point's or a line's), its span array and values."""
     code = {"defaults": [], "setup": [], "span_arrays": [], "interpolate": [], "varying_loads": []}
-    for k, mode in enumerate(program.interpolation_modes):
+    modes = _interpolated(program, primitive)
+    n_varyings = len(program.interpolation_modes)
+    for k, mode in enumerate(modes):
         a0, dadx, dady = component_name("a0", k), component_name("dadx", k), component_name("dady", k)
         span, value = component_name("span", k), component_name("value", k)
         if mode == FLAT:
@@ -245,13 +332,25 @@ def _plane_code(program):
             code["varying_loads"].append(f"                        {value} = {a0}")
             continue
         code["defaults"].append(f"            {a0} = {dadx} = {dady} = zero")
-        if mode == SMOOTH:
-            corners = ", ".join(f"varyings[{i}, {k}] * window[{i}, 3]" for i in ("i0", "i1", "i2"))
+        if k == n_varyings:            # gl_PointCoord's s and t, set up together
+            t_a0, t_dadx, t_dady = (component_name(kind, k + 1) for kind in ("a0", "dadx", "dady"))
+            code["setup"].append(f"                        {a0}, {dadx}, {dady}, {t_a0}, {t_dadx}, {t_dady} = "
+                                 "point_coord_planes(point_x, point_y, point_width, w0)")
+        elif k > n_varyings:           # gl_PointCoord's t: set up with s
+            pass
+        elif primitive == POINTS:  # constant planes: the vertex's value (times w0 when divided by it)
+            code["setup"].append(f"                        {a0} = varyings[i0, {k}]" +
+                                 (" * w0" if mode == SMOOTH else ""))
+        elif primitive == LINES:
+            weight = " * window[{i}, 3]" if mode == SMOOTH else ""
+            ends = ", ".join(f"varyings[{i}, {k}]" + weight.format(i=i) for i in ("i0", "i1"))
+            code["setup"].append(f"                        {a0}, {dadx}, {dady} = line_plane({ends}, x0, y0, info_dx, "
+                                 "info_dy, ooa)")
         else:
-            assert mode == NOPERSPECTIVE
-            corners = ", ".join(f"varyings[{i}, {k}]" for i in ("i0", "i1", "i2"))
-        code["setup"].append(f"                        {a0}, {dadx}, {dady} = plane({corners}, x0, y0, dx01, dy01, "
-                             "dx20, dy20)")
+            weight = " * window[{i}, 3]" if mode == SMOOTH else ""
+            corners = ", ".join(f"varyings[{i}, {k}]" + weight.format(i=i) for i in ("i0", "i1", "i2"))
+            code["setup"].append(f"                        {a0}, {dadx}, {dady} = plane({corners}, x0, y0, dx01, "
+                                 "dy01, dx20, dy20)")
         code["span_arrays"].append(f"        {span} = np.empty(width, np.float32)")
         code["interpolate"].append(f"                        {span}[i] = evaluate({a0}, {dadx}, {dady}, fx, fy)"
                                    + (" * w" if mode == SMOOTH else ""))
@@ -264,7 +363,7 @@ def _stop(variant, stage, statement, indent):
     return f"{' ' * indent}{statement}  # timing variant: stop after {stage}" if variant == stage else ""
 
 
-def _input_loads(program, indent, lane=None):
+def _input_loads(program, indent, primitive, lane=None):
     """The fragment shader's inputs, loaded from the interpolated values, and the names it is called with:
     those of the row-by-row loop, or of quad lane `lane` (0-3)."""
     offsets = program.varying_offsets
@@ -278,6 +377,10 @@ def _input_loads(program, indent, lane=None):
         name = user_name(f"{suffix}input", i)
         if v.name == "gl_FragCoord":
             loads.append(f"{pad}{name} = vec4({fx} + half, {fy} + half, {z}, {inverse_w})")
+        elif v.name == "gl_PointCoord":  # its two components after the varyings' (a point draw's); else unused
+            s_t = [component_name(value_kind, len(program.interpolation_modes) + c) for c in range(2)]
+            loads.append(f"{pad}{name} = vec2({s_t[0]}, {s_t[1]})" if primitive == POINTS else
+                         f"{pad}{name} = vec2(zero, zero)")
         elif v.name == "gl_FrontFacing":
             name = "front_facing"
         else:
@@ -291,7 +394,7 @@ def _input_loads(program, indent, lane=None):
     return loads, arguments
 
 
-def _quad_lanes(program, code):
+def _quad_lanes(program, primitive):
     """Each lane's position, depth, 1/w, varyings and inputs, and whether it is kept (covered and through the
     depth test); the shader's arguments, all lanes' inputs then the uniforms."""
     pad = " " * 24
@@ -309,7 +412,7 @@ def _quad_lanes(program, code):
                   f"{pad}{name}_w = one / {name}_inverse_w",
                   f"{pad}keep{lane} = {first} <= {x} <= {last} and (not depth_test or passes(depth_function, "
                   f"{name}_z24, depth[{y}, {x}]))"]
-        for k, mode in enumerate(program.interpolation_modes):
+        for k, mode in enumerate(_interpolated(program, primitive)):
             a0, dadx, dady = component_name("a0", k), component_name("dadx", k), component_name("dady", k)
             value = component_name(f"value{lane}", k)
             if mode == FLAT:
@@ -317,7 +420,7 @@ def _quad_lanes(program, code):
             else:
                 weight = f" * {name}_w" if mode == SMOOTH else ""
                 lines.append(f"{pad}{value} = evaluate({a0}, {dadx}, {dady}, {name}_x, {name}_y){weight}")
-        loads, lane_arguments = _input_loads(program, 24, lane)
+        loads, lane_arguments = _input_loads(program, 24, primitive, lane)
         lines += loads
         arguments += lane_arguments
     arguments += [user_name("uniform_value", i) for i in range(len(program.fragment.uniforms))]
@@ -346,26 +449,34 @@ def _quad_writes(program, layout):
     return lines
 
 
-def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,)):
+def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), primitive=TRIANGLES):
     """The loop's source; `variant` is DRAW, or the stage (STAGES) after which a timing variant stops; `quads`:
     the shader is in lockstep over 2x2 quads (compiler/quads.py); `layout`: the colour attachments' formats
-    (render_targets.RenderTarget each)."""
+    (render_targets.RenderTarget each); `primitive`: TRIANGLES, POINTS (rows (v, v, v)) or LINES (rows
+    (v0, v1, v1))."""
     assert variant in STAGES, variant
     shader = program.fragment
-    code = _plane_code(program)
+    code = _plane_code(program, primitive)
     setup_only = variant == "setup"
-    planes = PLANES.format(plane_setup="\n".join(code["setup"]) or "                        pass",
-                           stop_after_setup=_stop(variant, "setup", "break", 20)).strip("\n")
+    setup, plane_template, span = {
+        TRIANGLES: (TRIANGLE_SETUP, PLANES, "row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, {y}, "
+                                            "px_first, px_last)"),
+        POINTS: (POINT_SETUP, POINT_PLANES, "px_first, px_last"),
+        LINES: (LINE_SETUP, LINE_PLANES, "quad_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, c3, "
+                                         "dcdx3, dcdy3, {y}, px_first, px_last)")}[primitive]
+    planes = plane_template.format(plane_setup="\n".join(code["setup"]) or "                        pass",
+                                   stop_after_setup=_stop(variant, "setup", "break", 20)).strip("\n")
+    spans = {"span_of_py": span.format(y="py"), "span_of_next_py": span.format(y="py + 1")}
     if quads:
-        lanes, arguments = _quad_lanes(program, code)
+        lanes, arguments = _quad_lanes(program, primitive)
         rows = QUAD_ROWS.format(
-            planes=planes, lanes="\n".join(lanes), shader_arguments=", ".join(arguments),
+            planes=planes, **spans, lanes="\n".join(lanes), shader_arguments=", ".join(arguments),
             results=", ".join(f"lane{lane}_colour, lane{lane}_alive" for lane in range(4)),
             writes="\n".join(_quad_writes(program, layout)), setup_only_empty=" and planes_ready" if setup_only else "",
             stop_after_raster=_stop(variant, "raster", "continue", 24),
             stop_after_fragment=_stop(variant, "fragment", "continue", 24))
     else:
-        inputs, arguments = _input_loads(program, 24)
+        inputs, arguments = _input_loads(program, 24, primitive)
         arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
         span = shader.straight_line and layout == (RGBA8,) and len(shader.colours) == 1  # packed RGBA8 spans
         indent = 20 if span else 24
@@ -378,10 +489,12 @@ def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,)):
             stop_after_raster=_stop(variant, "raster", "continue", indent),
             stop_after_fragment=_stop(variant, "fragment", "continue", indent)).strip("\n")
         rows = ROWS.format(planes=planes, shading=shading, interpolate="\n".join(code["interpolate"]) or
-                           "                        pass", setup_only_empty=" and planes_ready" if setup_only else "")
+                           "                        pass", setup_only_empty=" and planes_ready" if setup_only else "",
+                           **spans)
     return LOOP.format(
         parameters=interface.parameter_list,
         rows=rows.strip("\n"),
+        primitive_setup=setup.strip("\n"),
         uniform_loads=uniform_loads(program, shader, "    "),
         plane_defaults="\n".join(code["defaults"]) or "            pass",
         span_arrays="\n".join(code["span_arrays"]) or "        pass",

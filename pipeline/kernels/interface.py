@@ -116,15 +116,17 @@ def vertex_kernel(program):
                    Parameter("out_positions", array(np.float32), "out.positions"),
                    Parameter("out_varyings", array(np.float32), "out.varyings"),
                    Parameter("out_window", array(np.float32, 2), "out.window"),
-                   Parameter("out_codes", array(np.int32), "out.codes")]
+                   Parameter("out_codes", array(np.int32), "out.codes"),
+                   Parameter("out_point_sizes", array(np.float32), "out.point_sizes")]
     return KernelInterface("run_vertex_shader", ["batch", "attributes", "uniforms", "scale", "translate",
                                                  "clip_planes", "out"],
                            parameters)
 
 
 def fragment_kernel(program, layout):
-    """run_fragment_stage: rasterizes the triangles and runs the fragment stage (see fragment_loop), into colour
-    attachments of the formats `layout` (fragment.render_targets.RenderTarget each)."""
+    """run_fragment_stage: rasterizes the triangles (or points: rows (v, v, v); lines: rows (v0, v1, v1)) and runs
+    the fragment stage (see fragment_loop), into colour attachments of the formats `layout`
+    (fragment.render_targets.RenderTarget each)."""
     parameters = [Parameter("triangles", array(np.int32, 2), "triangles"),
                   Parameter("through_pipeline", array(np.bool_), "through_pipeline"),
                   Parameter("window", array(np.float32, 2), "window"),
@@ -132,7 +134,12 @@ def fragment_kernel(program, layout):
     parameters += uniform_parameters(program.fragment)
     parameters += [Parameter(f"color{i}", array(*target.kernel_array), f"colors[{i}]")
                    for i, target in enumerate(layout)]
-    parameters += [Parameter("target_width", INT, "size[0]"),
+    parameters += [Parameter("point_sizes", array(np.float32), "point_sizes"),
+                   Parameter("point_size", FLOAT, "state.point_size"),
+                   Parameter("per_vertex_point_size", BOOL, "state.per_vertex_point_size"),
+                   Parameter("line_width", INT, "state.line_width"),
+                   Parameter("line_facing", array(np.bool_), "line_facing"),
+                   Parameter("target_width", INT, "size[0]"),
                    Parameter("target_height", INT, "size[1]"),
                    Parameter("depth", array(np.uint32, 2), "depth"),
                    Parameter("scissor", array(np.int32), "state.scissor"),
@@ -151,5 +158,6 @@ def fragment_kernel(program, layout):
                    Parameter("depth_high", FLOAT, "state.depth_bounds[1]"),
                    Parameter("first_provoking", BOOL, "state.first_provoking"),
                    Parameter("n_threads", INT, "n_threads")]
-    return KernelInterface("run_fragment_stage", ["triangles", "through_pipeline", "window", "varyings", "uniforms",
-                                                  "colors", "size", "depth", "state", "n_threads"], parameters)
+    return KernelInterface("run_fragment_stage", ["triangles", "through_pipeline", "window", "varyings", "point_sizes",
+                                                  "line_facing", "uniforms", "colors", "size", "depth", "state",
+                                                  "n_threads"], parameters)

@@ -93,8 +93,9 @@ def generate(program, interface):
         else:
             arguments.append(v.name)  # gl_VertexID, gl_InstanceID: the loop's own variables
     arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
-    results = ["p"] + [user_name("varying", i) for i in range(len(program.varyings))]
-    stores = []
+    results = ["p"] + (["point_size"] if shader.writes_point_size else []) + \
+        [user_name("varying", i) for i in range(len(program.varyings))]
+    stores = ["        out_point_sizes[s] = point_size"] if shader.writes_point_size else []
     for i, (v, offset) in enumerate(zip(program.varyings, program.varying_offsets.values())):
         value = user_name("varying", i)
         if component_type(v.type) == "float":

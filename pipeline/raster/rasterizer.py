@@ -102,6 +102,14 @@ def row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, la
     return covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, last)
 
 
+@kernel
+def quad_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, c3, dcdx3, dcdy3, py, first, last):
+    """The covered pixels of row py within first..last of a convex quadrilateral (a line's: raster/lines.py):
+    where all four edge functions are > 0."""
+    first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, last)
+    return edge_span(c3, dcdx3, dcdy3, py, first, last)
+
+
 BAND_BITS = 4  # rows are dealt to threads in bands of 16
 
 

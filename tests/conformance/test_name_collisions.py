@@ -14,6 +14,7 @@ import keyword
 import numpy as np
 import pytest
 
+from pipeline.fragment.render_targets import RGBA8, RenderTarget
 from pipeline.compiler import kernel_module
 from pipeline.compiler.link import link
 from pipeline.tools.scene import is_emulator, render_both
@@ -52,11 +53,16 @@ def _testable(name):
 
 def generated_identifiers():
     """(identifiers of the vertex loop and the module, identifiers of the whole generated module), for the
-    three fragment-loop paths."""
+    three fragment-loop paths, with points, and into a float attachment."""
     vertex_scope, everything = set(), set()
-    for shaders, quads in ((straight_line, False), (with_branch, False), (with_derivative, True)):
+    float_target = (RenderTarget("f4", 4),)
+    for shaders, quads, layout, points in ((straight_line, False, (RGBA8,), False),
+                                           (with_branch, False, float_target, False),
+                                           (with_derivative, True, (RGBA8,), False),
+                                           (straight_line, False, (RGBA8,), True),
+                                           (with_derivative, True, float_target, True)):
         program = link(shaders.vertex, shaders.fragment)
-        tree = ast.parse(kernel_module._module_source(program, "0" * 24, "output", quads))
+        tree = ast.parse(kernel_module._module_source(program, "0" * 24, "output", quads, layout, points))
         names = lambda node: {n.id for n in ast.walk(node) if isinstance(n, ast.Name)} | {
             a.arg for n in ast.walk(node) if isinstance(n, ast.FunctionDef) for a in n.args.args} | {
             (alias.asname or alias.name).split(".")[0] for n in ast.walk(node)

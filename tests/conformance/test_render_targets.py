@@ -62,6 +62,7 @@ def _mixed_formats(ctx):
 
 
 @pytest.mark.gl
+@pytest.mark.changes_llvmpipe_history
 def test_mixed_formats_as_llvmpipe_writes_them():
     emulated, expected = on_both(_mixed_formats)
     for (kind, components, dtype), ours, theirs in zip(FORMATS, emulated, expected):
@@ -69,6 +70,7 @@ def test_mixed_formats_as_llvmpipe_writes_them():
 
 
 @pytest.mark.gl
+@pytest.mark.changes_llvmpipe_history
 def test_mixed_formats_in_debug_mode():
     emulated = _mixed_formats(pipeline.create_context(debug=True))
     ctx = reference.create_context()
@@ -201,6 +203,7 @@ def _copies(ctx):
 
 
 @pytest.mark.gl
+@pytest.mark.changes_llvmpipe_history
 def test_copy_framebuffer_converts_as_glblitframebuffer():
     emulated, expected = on_both(_copies)
     for case, ours, theirs in zip(COPIES + ["depth", "texture"], emulated, expected):

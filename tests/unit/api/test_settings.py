@@ -1,6 +1,6 @@
-"""No moderngl setting is accepted and ignored: the ones the emulator does not draw yet take only their
-default (anything else raises an Error naming the setting), blend factors and equations are GL's, and an
-attribute moderngl's objects do not have is a typo (AttributeError)."""
+"""No moderngl setting is accepted and ignored: settings take moderngl's values (anything else raises an Error
+naming the setting), blend factors and equations are GL's, and an attribute moderngl's objects do not have is a
+typo (AttributeError)."""
 import numpy as np
 import pytest
 
@@ -14,15 +14,6 @@ def ctx():
     ctx = pipeline.create_context()
     ctx.simple_framebuffer((4, 4)).use()
     return ctx
-
-
-@pytest.mark.parametrize("name, value", [("wireframe", True)])
-def test_a_setting_not_drawn_yet_takes_its_default_and_refuses_the_rest(ctx, name, value):
-    default = getattr(ctx, name)
-    setattr(ctx, name, default)
-    with pytest.raises(pipeline.Error, match=f"{name} = .*not supported by the emulator yet"):
-        setattr(ctx, name, value)
-    assert getattr(ctx, name) == default
 
 
 def test_provoking_vertex_and_depth_clamp_take_moderngls_values(ctx):

@@ -60,7 +60,8 @@ def test_debug_mode_calls_the_users_function(monkeypatch):
                                   "texture_lookups", "texture_levels", "integer_textures", "derivatives",
                                   "texture_minification", "texture_gradients", "vertex_textures", "cube_maps", "texture_arrays",
                                   "volume_textures", "shadow_lookups", "texture_offsets", "blending", "scissor", "polygon_offset",
-                                  "provoking_vertex", "depth_clamp"])
+                                  "provoking_vertex", "depth_clamp", "points", "lines", "wireframe",
+                                  "particles"])
 def test_debug_mode_draws_scenes_as_compiled(name):
     """Scenes whose bytes are llvmpipe's when compiled (tests/conformance/test_scenes.py) draw the same in
     debug mode: sums grouped as Mesa groups them (compiler/reassociate.py), interpolation in float32."""
