@@ -18,6 +18,7 @@ SUBCOMMANDS = {
     "fuzz-shaders": ("pipeline.tools.shader_fuzz", "compile, refuse and draw random shader programs in one process"),
     "fuzz-expressions": ("pipeline.tools.expression_fuzz", "random expressions on both pipelines and in debug mode, bit for bit"),
     "fuzz-textures": ("pipeline.tools.texture_fuzz", "random textures, states and lookups on both pipelines and in debug mode, bit for bit"),
+    "fuzz-states": ("pipeline.tools.state_fuzz", "random framebuffers of mixed formats and fixed-function state on both, shrinking any that differ"),
     "glsl": ("pipeline.tools.translate", "print the GLSL translation of a pair of Python shaders"),
 }
 

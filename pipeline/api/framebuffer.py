@@ -183,7 +183,11 @@ class Framebuffer(StrictAttributes):
                 if mask[c]:
                     pixels[..., c] = values[c]
         if self._depth_attachment is not None and self.depth_mask:
-            self._depth_attachment.array[rows, cols] = pixel_formats.clear_z24(depth)
+            whole = (rows.start, rows.stop, cols.start, cols.stop) == (0, self.height, 0, self.width)
+            # a scissored clear is a quad Mesa draws (st_cb_clear.c clear_with_quad): its depth goes through
+            # the viewport transform and the fragment's Z24 conversion, not util_pack_z's
+            self._depth_attachment.array[rows, cols] = pixel_formats.clear_z24(depth) if whole else \
+                pixel_formats.quad_clear_z24(depth)
         self._written()
 
     def _written(self):

@@ -26,6 +26,13 @@ def _side(rgb, alpha):
 
 
 @register_jitable
+def _factors(equation, source, destination):
+    if equation == gl.MIN or equation == gl.MAX:
+        return gl.ONE, gl.ONE
+    return source, destination
+
+
+@register_jitable
 def _factor(code, channel, s, d, s_alpha, d_alpha):
     one = np.float32(1.0)
     if code == gl.ZERO:
@@ -61,12 +68,16 @@ def blended_channel(channel, s, d, s_alpha, d_alpha, state):
         return s if s < d else d
     if equation == gl.MAX:
         return s if s > d else d
-    source_factor = state[ALPHA_SOURCE if alpha else RGB_SOURCE]
-    destination_factor = state[ALPHA_DESTINATION if alpha else RGB_DESTINATION]
-    source_side = _side(state[RGB_SOURCE], state[ALPHA_SOURCE])
-    destination_side = _side(state[RGB_DESTINATION], state[ALPHA_DESTINATION])
+    # the factors as llvmpipe gets them: MIN and MAX make their part's ONE (st_atom_blend.c), which the other
+    # part's shortcuts see too
+    rgb_source, rgb_destination = _factors(state[RGB_EQUATION], state[RGB_SOURCE], state[RGB_DESTINATION])
+    alpha_source, alpha_destination = _factors(state[ALPHA_EQUATION], state[ALPHA_SOURCE], state[ALPHA_DESTINATION])
+    source_factor = alpha_source if alpha else rgb_source
+    destination_factor = alpha_destination if alpha else rgb_destination
+    source_side = _side(rgb_source, alpha_source)
+    destination_side = _side(rgb_destination, alpha_destination)
     zero = np.float32(0.0)
-    if state[RGB_SOURCE] == state[RGB_DESTINATION] and state[ALPHA_SOURCE] == state[ALPHA_DESTINATION]:
+    if rgb_source == rgb_destination and alpha_source == alpha_destination:
         if equation == gl.FUNC_ADD:
             combined = s + d
         elif equation == gl.FUNC_SUBTRACT:

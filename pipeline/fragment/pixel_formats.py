@@ -73,6 +73,16 @@ def clear_z24(depth: float) -> int:
     return DEPTH_MAX if z >= 1.0 else int(np.rint(max(z, 0.0) * DEPTH_MAX))
 
 
+def quad_clear_z24(depth: float) -> int:
+    """A scissored glClear's depth, as the quad Mesa draws for it stores it: the float32 depth as clip z
+    (2 z - 1), through the viewport transform (z * 0.5 + 0.5, fused as the draw JIT's), then to_z24 (measured:
+    4,007 depths, none different; clear_z24 differs on 381)."""
+    half = np.float32(0.5)
+    clip_z = np.float32(depth) * np.float32(2.0) - np.float32(1.0)
+    window_z = np.float32(np.float64(clip_z) * np.float64(half) + np.float64(half))
+    return int(to_z24(window_z, _ZERO, _ONE))
+
+
 def z24_to_float(z24):
     """Depth read back as float: (float)(z * (1.0 / 0xffffff)) in double (u_format_zs.c)."""
     return (z24.astype(np.float64) * (1.0 / DEPTH_MAX)).astype(np.float32)

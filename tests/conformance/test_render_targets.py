@@ -87,7 +87,9 @@ def blended_fragment(v_color: vec4, *, scale: float) -> {"f_color": vec4, "f_hdr
 BLENDS = [(moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA), (moderngl.ONE, moderngl.ONE),
           (moderngl.SRC_ALPHA, moderngl.SRC_ALPHA), (moderngl.DST_COLOR, moderngl.ZERO, moderngl.ONE, moderngl.ONE),
           (moderngl.ONE_MINUS_DST_ALPHA, moderngl.SRC_COLOR, moderngl.ZERO, moderngl.ZERO)]
-EQUATIONS = [moderngl.FUNC_ADD, moderngl.FUNC_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT, moderngl.MIN, moderngl.MAX]
+EQUATIONS = [moderngl.FUNC_ADD, moderngl.FUNC_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT, moderngl.MIN, moderngl.MAX,
+             (moderngl.FUNC_ADD, moderngl.MAX), (moderngl.FUNC_SUBTRACT, moderngl.MIN),
+             (moderngl.MIN, moderngl.FUNC_REVERSE_SUBTRACT)]   # MIN/MAX make their part's factors ONE
 
 
 def _blended(ctx):
@@ -99,7 +101,7 @@ def _blended(ctx):
     prog["scale"].value = 3.0
     ctx.enable(moderngl.BLEND)
     results = []
-    for k, (factors, equation) in enumerate(zip(BLENDS * 2, EQUATIONS * 2)):
+    for k, (factors, equation) in enumerate(zip(BLENDS * 3 + [(moderngl.ZERO, moderngl.ZERO)] * 3, EQUATIONS * 2)):
         ctx.blend_func, ctx.blend_equation = factors, equation
         _triangles(ctx, prog, 10 + k, 12)
     ctx.disable(moderngl.BLEND)
@@ -208,3 +210,25 @@ def test_copy_framebuffer_converts_as_glblitframebuffer():
     emulated, expected = on_both(_copies)
     for case, ours, theirs in zip(COPIES + ["depth", "texture"], emulated, expected):
         assert ours == theirs, case
+
+
+def _scissored_depth_clears(ctx):
+    """Depth clears through a scissor box: Mesa draws them as a quad, whose depth goes through the viewport
+    transform and the fragment's Z24 conversion (a full clear packs the depth otherwise)."""
+    fbo = ctx.framebuffer([ctx.renderbuffer((8, 8))], ctx.depth_renderbuffer((8, 8)))
+    fbo.use()
+    out = []
+    for depth in np.linspace(0.0, 1.0, 97):
+        fbo.clear(depth=depth)
+        fbo.scissor = (1, 2, 5, 3)
+        fbo.clear(depth=float(depth) * 0.7 + 0.01)
+        fbo.scissor = None
+        fbo.clear(depth=float(depth) * 0.3, viewport=(4, 4, 4, 4))
+        out.append(fbo.read(attachment=-1, components=1, dtype="f4"))
+    return out
+
+
+@pytest.mark.gl
+def test_scissored_depth_clears_as_mesas_quad():
+    emulated, expected = on_both(_scissored_depth_clears)
+    assert emulated == expected
