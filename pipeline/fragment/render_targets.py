@@ -49,8 +49,9 @@ class RenderTarget:
 
     @property
     def blends(self):
-        """Whether GL's blending applies (not to integer formats) and the emulator blends as llvmpipe does."""
-        return self.dtype == "f4" or self.packed
+        """Whether the emulator blends into it as llvmpipe does: RGBA8 and RGBA32F (the other float formats take
+        other shortcuts, notes/llvmpipe-render-targets.md section 5: refused; GL does not blend integers)."""
+        return self.packed or (self.dtype == "f4" and self.components == 4)
 
     @property
     def kernel_array(self):
@@ -113,16 +114,13 @@ def write_unorm8(target, y, x, colour, mask):
 @register_jitable
 def write_float(target, y, x, colour, mask, blending, blend_state):
     values = _channels(colour)
-    components = target.shape[2]
-    if blending:  # a missing channel reads as GL's (0, 0, 0, 1)
-        stored_alpha = target[y, x, 3] if components == 4 else np.float32(1.0)
-        old = (target[y, x, 0], target[y, x, 1] if components > 1 else np.float32(0.0),
-               target[y, x, 2] if components > 2 else np.float32(0.0), stored_alpha)
-        for c in range(components):
+    if blending:  # RGBA32F only (RenderTarget.blends)
+        old = (target[y, x, 0], target[y, x, 1], target[y, x, 2], target[y, x, 3])
+        for c in range(4):
             if _on(mask, c):
-                target[y, x, c] = blended_channel(c, values[c], old[c], values[3], stored_alpha, blend_state)
+                target[y, x, c] = blended_channel(c, values[c], old[c], values[3], old[3], blend_state)
         return
-    for c in range(components):
+    for c in range(target.shape[2]):
         if _on(mask, c):
             target[y, x, c] = values[c]
 
