@@ -227,11 +227,12 @@ def classify(emulated, expected):
 
 # ---------------------------------------------------------------- shrinking
 
-def _as_triangle_list(draw):
-    """The draw rewritten as a non-indexed TRIANGLES list of the same triangles in the same order."""
+def as_triangle_list(draw, first_provoking=False):
+    """The draw rewritten as a non-indexed TRIANGLES list of the same triangles in the order setup gets them
+    (under the first-vertex convention with first_provoking). `draw` has vertices, mode and indices."""
     from ..geometry.primitive_assembly import triangle_order
     sequence = np.asarray(draw.indices if draw.indices else range(len(draw.vertices)), np.int64)
-    order = sequence[triangle_order(MODES[draw.mode], len(sequence))]
+    order = sequence[triangle_order(MODES[draw.mode], len(sequence), first_provoking=first_provoking)]
     vertices = np.asarray(draw.vertices)[order.reshape(-1)]
     return replace(draw, vertices=vertices.tolist(), mode="triangles", indices=None)
 
@@ -245,7 +246,7 @@ def _candidates(case):
         def with_draw(new, i=i):
             return replace(case, draws=case.draws[:i] + [new] + case.draws[i + 1:])
         if draw.mode != "triangles" or draw.indices:
-            yield with_draw(_as_triangle_list(draw))
+            yield with_draw(as_triangle_list(draw))
             continue
         n = len(draw.vertices) // 3
         for chunk in (n // 2, n // 4, 1):

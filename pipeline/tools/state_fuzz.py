@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from ..api import constants as gl
-from .fuzz import DEPTH_FUNCS, MODES, random_vertices
+from .fuzz import DEPTH_FUNCS, MODES, as_triangle_list, random_vertices
 
 DTYPES = ("f1", "f2", "f4", "u1", "u2", "u4", "i1", "i2", "i4")
 NUMPY_DTYPES = {"f1": np.uint8, "f2": np.float16, "f4": np.float32, "u1": np.uint8, "u2": np.uint16,
@@ -626,16 +626,6 @@ def _opengl_main(case_path, out_path):
 
 # ---------------------------------------------------------------- shrinking
 
-def as_triangle_list(draw):
-    """The draw as a non-indexed TRIANGLES list of the same triangles in the order setup gets them (under the
-    draw's provoking-vertex convention)."""
-    from ..geometry.primitive_assembly import triangle_order
-    sequence = np.asarray(draw.indices if draw.indices else range(len(draw.vertices)), np.int64)
-    order = sequence[triangle_order(MODES[draw.mode], len(sequence), first_provoking=draw.provoking_vertex == "first")]
-    vertices = np.asarray(draw.vertices)[order.reshape(-1)]
-    return replace(draw, vertices=vertices.tolist(), mode="triangles", indices=None)
-
-
 def _without_attachment(case, k):
     draws = [replace(d, color_mask=None if d.color_mask is None else d.color_mask[:k] + d.color_mask[k + 1:])
              for d in case.draws]
@@ -652,7 +642,7 @@ def candidates(case):
         def with_draw(new, i=i):
             return replace(case, draws=case.draws[:i] + [new] + case.draws[i + 1:])
         if draw.mode != "triangles" or draw.indices:
-            yield with_draw(as_triangle_list(draw))
+            yield with_draw(as_triangle_list(draw, draw.provoking_vertex == "first"))
             continue
         n = len(draw.vertices) // 3
         for chunk in sorted({n // 2, n // 4, 1} - {0}, reverse=True):
