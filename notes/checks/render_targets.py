@@ -247,13 +247,11 @@ class Harness:
         return np.frombuffer(raw, NP[dtype]).reshape(-1, comps)
 
     def fill(self, fbo, i, dtype, comps, values):
-        """Put known stored values into attachment i: write() for textures; for renderbuffers draw them with
-        a pass-through shader of the matching kind (exact for f4/u4/i4 bits, and for the values used)."""
+        """Put known stored values into attachment i, a texture (write(); the campaigns fill textures only)."""
         att = fbo.color_attachments[i]
-        if isinstance(att, self.mgl.Texture):
-            att.write(np.ascontiguousarray(values, NP[dtype]).tobytes())
-            return
-        raise NotImplementedError
+        if not isinstance(att, self.mgl.Texture):
+            raise ValueError("fill: only a texture attachment can be written directly")
+        att.write(np.ascontiguousarray(values, NP[dtype]).tobytes())
 
 
 # ======================================================================================================
