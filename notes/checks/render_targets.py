@@ -246,13 +246,6 @@ class Harness:
         raw = fbo.read(components=comps, dtype=dtype, attachment=i)
         return np.frombuffer(raw, NP[dtype]).reshape(-1, comps)
 
-    def fill(self, fbo, i, dtype, comps, values):
-        """Put known stored values into attachment i, a texture (write(); the campaigns fill textures only)."""
-        att = fbo.color_attachments[i]
-        if not isinstance(att, self.mgl.Texture):
-            raise ValueError("fill: only a texture attachment can be written directly")
-        att.write(np.ascontiguousarray(values, NP[dtype]).tobytes())
-
 
 # ======================================================================================================
 # experiments
