@@ -1,8 +1,8 @@
 """The fixed-function state of a draw, in one place. SwiftShader's rule (PixelProcessor::State): a field
 whose value needs different kernel code is part of the compiled kernel's key, and is marked so here; every
 other field is a run-time argument of the stage loops (kernels.interface passes them from this object).
-Every field here is a run-time argument (blending too: its factors are data); the colour attachments'
-formats are the loop's key (fragment/render_targets.py), and MSAA will add key fields."""
+Every field here but multisampling is a run-time argument (blending too: its factors are data); with it, the
+colour attachments' formats (fragment/render_targets.py) and the primitive are the fragment loop's key."""
 from dataclasses import dataclass, field, fields
 
 import numpy as np
@@ -14,7 +14,7 @@ def run_time():
 
 
 def specialized():
-    """A field the kernels are specialized on: each value has its own compiled loop (none yet)."""
+    """A field the kernels are specialized on: each value has its own compiled loop."""
     return field(metadata={"kernel_key": True})
 
 
@@ -43,6 +43,7 @@ class PipelineState:
     color_write_masks: np.ndarray = run_time()  # per colour attachment, output_merge.write_mask of its colour mask
     blending: bool = run_time()             # BLEND enabled (and a colour attachment to blend into)
     blend_state: np.ndarray = run_time()    # fragment.blending.blend_state: factors, equations, blend colour
+    multisampling: int = specialized()      # raster.multisample: SINGLE (1x), PER_SAMPLE, PIXEL_ON_SAMPLES
 
     def kernel_key(self):
         """The values of the fields the compiled kernels are specialized on."""

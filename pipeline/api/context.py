@@ -19,6 +19,8 @@ from .depth_texture_cube import DepthTextureCube
 from .errors import Error
 from .framebuffer import MAX_COLOR_ATTACHMENTS, Framebuffer
 from .framebuffer import blit as framebuffer_blit
+from .framebuffer import blit_depth
+from ..raster import multisample
 from .program import Program
 from .renderbuffer import Renderbuffer
 from .sampler import Sampler
@@ -118,9 +120,9 @@ class Context(StrictAttributes):
 
     @property
     def multisample(self):
-        """GL_MULTISAMPLE, on at first. It acts only on multisampled framebuffers (llvmpipe rasterizes per
-        sample when it is on and the framebuffer has samples, notes/llvmpipe-msaa.md section 2), which the
-        emulator does not make (samples=0 only): on every framebuffer here llvmpipe draws the same either way."""
+        """GL_MULTISAMPLE, on at first. It acts only on multisampled framebuffers: on, triangles are rasterized
+        per sample; off, as into 1x, their colour going to every sample and their depth to sample 0
+        (raster/multisample.py). moderngl 5.13's getter raises NotImplementedError; the emulator's reads it."""
         return self._multisample
 
     @multisample.setter
@@ -128,6 +130,9 @@ class Context(StrictAttributes):
         if value is not True and value is not False:
             raise Error(f"ctx.multisample must be True or False, not {value!r}")
         self._multisample = value
+
+    max_samples = property(lambda self: multisample.SAMPLES, doc="llvmpipe's GL_MAX_SAMPLES: 4")
+    max_integer_samples = property(lambda self: multisample.SAMPLES, doc="llvmpipe's GL_MAX_INTEGER_SAMPLES: 4")
 
     @property
     def patch_vertices(self):
@@ -419,13 +424,16 @@ class Context(StrictAttributes):
         glCopyTexImage2D makes every destination)."""
         if not isinstance(src, Framebuffer):
             raise Error("copy_framebuffer: the src must be a Framebuffer")
+        if isinstance(dst, Texture) and (dst.samples or src.samples):   # moderngl's messages
+            raise Error("multisample texture targets are not accepted" if dst.samples else
+                        "multisample framebuffer source with texture targets are not accepted")
         if isinstance(dst, Texture):
             if dst.dtype != "f1" or dst.size != src.size or not src.color_attachments:
                 raise Error("copy_framebuffer: into a Texture the emulator copies only a framebuffer's first colour "
                             "attachment of the same size into an 'f1' texture (glCopyTexImage2D re-specifies "
                             f"the texture as 8-bit UNORM); got a {dst.components}-component {dst.dtype!r} "
                             f"texture of size {dst.size} and a framebuffer of size {src.size}")
-            framebuffer_blit(src.color_attachments[0], dst, *src.size)
+            framebuffer_blit(src.color_attachments[0], dst, slice(0, src.height), slice(0, src.width))
             dst._changed()
             dst._touched()
             return
@@ -435,11 +443,14 @@ class Context(StrictAttributes):
             raise Error("copy_framebuffer: destination and source framebuffers have different number of color "
                         "attachments!")
         self._flushed()
-        width, height = min(src.width, dst.width), min(src.height, dst.height)
+        # glBlitFramebuffer obeys the scissor test, as the last use() or clear() left it (notes/llvmpipe-msaa.md
+        # section 1)
+        x0, y0, x1, y1 = _pixel_box(self._scissor_box, (min(src.width, dst.width), min(src.height, dst.height)))
+        rows, cols = slice(y0, y1), slice(x0, x1)
         for source, destination in zip(src.color_attachments, dst.color_attachments):
-            framebuffer_blit(source, destination, width, height)
+            framebuffer_blit(source, destination, rows, cols)
         if src.depth_attachment is not None and dst.depth_attachment is not None:
-            dst.depth_attachment.array[:height, :width] = src.depth_attachment.array[:height, :width]
+            blit_depth(src.depth_attachment, dst.depth_attachment, rows, cols, self._scissor_box is not None)
         dst._written()
 
     def clear(self, red=0.0, green=0.0, blue=0.0, alpha=0.0, depth=1.0, viewport=None, color=None):
@@ -486,6 +497,12 @@ class Context(StrictAttributes):
         if not points and any(v.name == "gl_PointCoord" for v in vao.program._linked.fragment.inputs):
             raise Error("render: the fragment shader reads gl_PointCoord, which GL defines for points only "
                         "(render(moderngl.POINTS))")
+        multisampling = multisample.SINGLE if not fbo.samples else \
+            multisample.PER_SAMPLE if self._multisample else multisample.PIXEL_ON_SAMPLES
+        if multisampling == multisample.PER_SAMPLE and primitive != constants.TRIANGLES:
+            raise Error(f"render: {'wireframe ' if wireframe else ''}{'points' if points else 'lines'} into a "
+                        "multisampled framebuffer with ctx.multisample on are not supported by the emulator "
+                        "(llvmpipe draws them with rules of their own, notes/llvmpipe-msaa.md section 11)")
         scissor = _pixel_box(self._scissor_box, fbo.size)
         if primitive != constants.TRIANGLES and self._regions_clip_to_viewport:  # (triangles never pass it)
             scissor = _within_viewport(scissor, fbo.viewport)
@@ -513,16 +530,17 @@ class Context(StrictAttributes):
             wireframe=wireframe,
             wireframe_offset=wireframe and self._polygon_offset != (0.0, 0.0),
             blending=bool(self._flags & BLEND) and bool(fbo.color_attachments),
-            blend_state=blending.blend_state(self._blend_func, self._blend_equation))
-        depth = fbo.depth_attachment.array if has_depth else np.zeros((1, 1), np.uint32)
+            blend_state=blending.blend_state(self._blend_func, self._blend_equation),
+            multisampling=multisampling)
+        depth = fbo.depth_attachment.array.reshape(fbo.height, -1) if has_depth else np.zeros((1, 1), np.uint32)
         layout = fbo.layout
         colors = tuple(target.kernel_view(a.array) for target, a in zip(layout, fbo.color_attachments))
         program = vao.program
         _check_outputs(program, layout, state)
         try:
             plan = vao._plan(mode, vertices, first, instances, state.first_provoking)
-            arguments = (program._kernels_for(layout, primitive), plan, program._draw_uniforms(), colors, fbo.size,
-                         depth, state)
+            arguments = (program._kernels_for(layout, primitive, *state.kernel_key()), plan, program._draw_uniforms(),
+                         colors, fbo.size, depth, state)
             if self.stage_times is None:
                 draw_triangles(*arguments)
             else:

@@ -8,6 +8,7 @@ from ..sampling import texel_formats
 from ..sampling import texture_state as ts
 from . import constants
 from .errors import Error, as_bytes
+from .renderbuffer import stored_samples
 from .texture import Texture
 from .texture_base import (check_alignment, check_size, depth_compare_property, depth_swizzle_property,
                            expected_size, pack_rows, unpack_rows)
@@ -36,13 +37,15 @@ class DepthTexture(Texture):
 
     def __init__(self, ctx, size, data=None, samples=0, alignment=4):
         width, height = (int(v) for v in size)
-        if samples:
-            raise Error("depth_texture: multisample textures (samples > 0) are not supported by the emulator")
+        stored = stored_samples(samples)
+        if samples and data is not None:
+            raise Error("multisample textures are not writable directly")      # moderngl's
         check_alignment(alignment, "depth_texture")
         if width < 1 or height < 1:
             raise Error(f"depth_texture: the size must be at least 1x1, not {width}x{height}")
         self._size = (width, height)
-        self._start(ctx, 1, texel_formats.DEPTH_FORMAT, "f4", np.zeros((height, width, 1), np.uint32),
+        self._samples = samples
+        self._start(ctx, 1, texel_formats.DEPTH_FORMAT, "f4", np.zeros((height, width) + stored + (1,), np.uint32),
                     repeat=(False, False, False))
         self._filter = (constants.LINEAR, constants.LINEAR)
         self._compare = ts.LEQUAL
@@ -55,9 +58,10 @@ class DepthTexture(Texture):
 
     @property
     def array(self):
-        """Level 0's Z24 values (height, width), a view: what a framebuffer's depth test reads and writes."""
+        """Level 0's Z24 values (height, width), or (height, width, 4 samples), a view: what a framebuffer's depth
+        test reads and writes."""
         level = self._levels[0]
-        return level.reshape(level.shape[:2])
+        return level.reshape(level.shape[:-1])
 
     @property
     def packed(self):

@@ -3,6 +3,7 @@ masks, clear() and read()."""
 import numpy as np
 
 from ..fragment import pixel_formats
+from ..fragment.resolve import resolved_colour, resolved_z24
 from ..fragment.render_targets import halves_of
 from ..sampling import texel_formats
 from .constants import RASTERIZER_DISCARD
@@ -43,10 +44,15 @@ class Framebuffer(StrictAttributes):
             raise Error(f"framebuffer: attachment sizes differ: {sorted(sizes)}")
         if 0 in next(iter(sizes)):
             raise Error(f"framebuffer: attachments of size {next(iter(sizes))} are incomplete (as in GL)")
+        samples = [a.samples for a in color_attachments + ((depth_attachment,) if depth_attachment else ())]
+        if len(set(samples)) != 1:        # moderngl compares the counts asked for, though 1, 2 and 4 are all 4x
+            raise Error(f"framebuffer: attachments of different sample counts {samples} (moderngl: 'invalid "
+                        f"{'depth' if len(set(samples[:len(color_attachments)])) == 1 else 'color'} attachment')")
         self.ctx = ctx
         self._color_attachments = color_attachments
         self._depth_attachment = depth_attachment
         self._size = sizes.pop()
+        self._samples = samples[0]
         self.viewport = (0, 0, self.width, self.height)
         self.extra = None
         self._scissor, self._scissor_enabled = (0, 0, self.width, self.height), False
@@ -58,6 +64,7 @@ class Framebuffer(StrictAttributes):
     size = property(lambda self: self._size)
     width = property(lambda self: self._size[0])
     height = property(lambda self: self._size[1])
+    samples = property(lambda self: self._samples)    # as its attachments were asked for: 0 for 1x, else 4x
 
     @property
     def viewport(self):
@@ -198,6 +205,10 @@ class Framebuffer(StrictAttributes):
                 attachment.version += 1
 
     def read(self, viewport=None, components=3, attachment=0, alignment=1, dtype="f1", clamp=False):
+        if self._samples:
+            raise Error("read: a multisampled framebuffer cannot be read (glReadPixels fails with "
+                        "GL_INVALID_OPERATION, and moderngl's read() returns uninitialised bytes); resolve it "
+                        "into a samples=0 framebuffer with ctx.copy_framebuffer first")
         self.ctx._flushed()
         if viewport is None:
             x, y, w, h = 0, 0, self.width, self.height
@@ -334,23 +345,54 @@ def to_unorm8_array(values):
     return np.rint(np.minimum(scaled, np.float32(255.0))).astype(np.uint8)
 
 
-def blit(source, destination, width, height):
-    """glBlitFramebuffer of one colour attachment's lower-left width x height pixels, NEAREST, unscaled
+def blit(source, destination, rows, cols):
+    """glBlitFramebuffer of one colour attachment's pixels rows x cols (slices), NEAREST, unscaled
     (notes/llvmpipe-render-targets.md section 8): the same format (or RGBA into RGB of its dtype) copied bit
     for bit; float formats through float32 and the destination's own store; integers of one signedness
-    saturated to the destination's range. Integer and float, or signed and unsigned, is GL_INVALID_OPERATION."""
+    saturated to the destination's range. Integer and float, or signed and unsigned, is GL_INVALID_OPERATION.
+    A 4x source is resolved (fragment/resolve.py); a 4x destination gets the pixel in every sample; 4x into 4x
+    is a copy of every sample."""
     from_target, to_target = source.render_target, destination.render_target
     if from_target.output_kind != to_target.output_kind:
         raise Error(f"copy_framebuffer: a {from_target} attachment cannot be copied into a {to_target} one "
                     "(GL_INVALID_OPERATION: integer and float formats, or signed and unsigned, do not mix)")
-    pixels = source.array[:height, :width]
-    out = to_target.channel_view(destination.array)[:height, :width]
+    pixels = source.array[rows, cols]
+    out = to_target.channel_view(destination.array)[rows, cols]
+    from_samples, to_samples = source.samples != 0, destination.samples != 0
+    if from_samples and to_samples and (rows, cols) != (slice(0, source.height), slice(0, source.width)):
+        raise Error("copy_framebuffer: between multisampled framebuffers under a scissor (or of different sizes) is "
+                    "not supported by the emulator (llvmpipe's blitter then copies sample by sample; not measured)")
+    if from_samples and to_samples:
+        if from_target != to_target:
+            raise Error(f"copy_framebuffer: between multisampled attachments of different formats ({from_target} "
+                        f"into {to_target}) is not supported by the emulator (llvmpipe copies samples of one format)")
+        out[...] = from_target.channel_view(pixels)
+        return
+    if from_samples and from_target.output_kind != "float":
+        raise Error(f"copy_framebuffer: resolving a multisampled {from_target} attachment is not supported by the "
+                    "emulator (llvmpipe copies one sample of integer formats; not measured)")
     components = destination.components
-    if from_target.dtype == to_target.dtype and (from_target.components, components) in ((components, components),
-                                                                                         (4, 3)):
-        out[...] = from_target.channel_view(pixels)[..., :components]
+    if from_samples:
+        converted = stored_channels(to_target, padded(resolved_colour(as_float(source, pixels)), components,
+                                                      np.float32(1.0)))
+    elif from_target.dtype == to_target.dtype and (from_target.components, components) in ((components, components),
+                                                                                           (4, 3)):
+        converted = from_target.channel_view(pixels)[..., :components]
     elif to_target.output_kind == "float":
-        out[...] = stored_channels(to_target, padded(as_float(source, pixels), components, np.float32(1.0)))
+        converted = stored_channels(to_target, padded(as_float(source, pixels), components, np.float32(1.0)))
     else:
         info = np.iinfo(to_target.texel_format.storage)
-        out[...] = np.clip(padded(pixels.astype(np.int64), components, 1), info.min, info.max)
+        converted = np.clip(padded(pixels.astype(np.int64), components, 1), info.min, info.max)
+    out[...] = converted[:, :, None] if to_samples else converted
+
+
+def blit_depth(source, destination, rows, cols, scissored):
+    """glBlitFramebuffer's depth, rows x cols: Z24 copied as it is between images of one sample count without
+    a scissor (lp_blit's copy), through the blitter's depth shader otherwise (fragment/resolve.py: sample 0,
+    round-tripped; measured for 1x with a scissor too)."""
+    pixels, out = source.array[rows, cols], destination.array[rows, cols]
+    if (source.samples != 0) == (destination.samples != 0) and not scissored:
+        out[...] = pixels
+        return
+    z24 = resolved_z24(pixels if pixels.ndim == 3 else pixels[:, :, None])     # a 1x image: one sample
+    out[...] = z24[:, :, None] if out.ndim == 3 else z24

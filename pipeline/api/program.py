@@ -8,6 +8,7 @@ from ..compiler import quads
 from ..compiler.link import link
 from ..fragment.render_targets import RGBA8
 from ..kernels import fragment_loop
+from ..raster.multisample import SINGLE
 from ..sampling import texture_state
 from ..sampling.binding import UnitBindings
 from ..shading.types import SAMPLERS
@@ -108,7 +109,8 @@ class Program(StrictAttributes):
         self.extra = None
         linked = link(vertex_shader, fragment_shader)
         self._linked = linked
-        self._compiled = {}       # (attachment formats, primitive) -> {fragment-loop variant: CompiledProgram}
+        # (attachment formats, primitive, multisampling) -> {fragment-loop variant: CompiledProgram}
+        self._compiled = {}
         # compiled now for RGBA8 attachments, so that the shaders' errors are reported here, as GL links
         self._kernels = self._kernels_for((RGBA8,) * len(linked.fragment.colours))
         self._uniform_storage = {name: np.zeros(v.size, np.int32 if v.is_integer else np.float32)
@@ -132,16 +134,17 @@ class Program(StrictAttributes):
         for location, v in enumerate(linked.vertex.attributes):
             self._members[v.name] = Attribute(v.name, v, location)
 
-    def _kernels_for(self, layout, primitive=TRIANGLES):
+    def _kernels_for(self, layout, primitive=TRIANGLES, multisampling=SINGLE):
         """The drawing loop of a primitive (TRIANGLES, POINTS or LINES) into colour attachments of the formats
-        `layout` (a tuple of RenderTarget), and with ctx.stage_times the loop variants that time the fused
-        stages: compiled at the first such draw."""
-        kernels = self._compiled.get((layout, primitive))
+        `layout` (a tuple of RenderTarget), rasterized as `multisampling` says (raster.multisample), and with
+        ctx.stage_times the loop variants that time the fused stages: compiled at the first such draw."""
+        key = (layout, primitive, multisampling)
+        kernels = self._compiled.get(key)
         if kernels is None:
             variants = fragment_loop.STAGES if self.ctx.stage_times is not None else (fragment_loop.DRAW,)
-            kernels = self._compiled[layout, primitive] = {
+            kernels = self._compiled[key] = {
                 variant: compile_program(self._linked, debug=self.ctx.debug, variant=variant, layout=layout,
-                                         primitive=primitive)
+                                         primitive=primitive, multisampling=multisampling)
                 for variant in variants}
         return kernels
 
@@ -160,6 +163,9 @@ class Program(StrictAttributes):
                 raise Error(f"render: uniform {variable.name!r} reads the texture on unit {unit}, which the "
                             "framebuffer being drawn has as an attachment: a feedback loop, whose result GL "
                             "leaves undefined (GL 3.3 section 4.4.3)")
+            if getattr(self.ctx._textures.get(unit), "samples", 0):
+                raise Error(f"render: uniform {variable.name!r} reads the multisampled texture on unit {unit}: GLSL "
+                            "reads one only through a sampler2DMS, which the emulator does not support yet")
             view, state = self._bindings.view(self.ctx, unit, variable.type, variable.name)
             _refuse_what_is_not_emulated(variable.name, unit, state, view, stage, builtins)
             stages[stage][i] = view

@@ -1,8 +1,9 @@
 """moderngl.Renderbuffer: colour storage of any of moderngl's formats (1 to 4 components of a dtype), or Z24
-depth storage."""
+depth storage; multisampled, four samples per pixel."""
 import numpy as np
 
 from ..fragment.render_targets import RenderTarget
+from ..raster.multisample import SAMPLES
 from ..sampling import texel_formats
 from .errors import Error
 from .strict import StrictAttributes
@@ -16,10 +17,7 @@ class Renderbuffer(StrictAttributes):
         width, height = size
         if width < 0 or height < 0:
             raise Error(f"renderbuffer: size must not be negative, got {size}")
-        if samples != 0:     # llvmpipe makes samples 1, 2 and 4 all 4x MSAA (notes/llvmpipe-msaa.md section 1)
-            raise Error(f"{'depth_renderbuffer' if depth else 'renderbuffer'}: samples={samples!r}: multisampled "
-                        "renderbuffers are not supported by the emulator yet (only samples=0; llvmpipe makes "
-                        "samples 1, 2 and 4 all 4x)")
+        stored = stored_samples(samples)
         self.ctx = ctx
         self.extra = None
         self._size = (int(width), int(height))
@@ -27,12 +25,12 @@ class Renderbuffer(StrictAttributes):
         self._depth = depth
         if depth:
             self._components, self._dtype = 1, "f4"
-            self.array = np.zeros((self.height, self.width), np.uint32)
+            self.array = np.zeros((self.height, self.width) + stored, np.uint32)
         else:
             check_components(components, "renderbuffer")
             self._components, self._dtype = components, dtype
             storage = texel_formats.texel_format(dtype, "renderbuffer").storage
-            self.array = np.zeros((self.height, self.width, components), storage)
+            self.array = np.zeros((self.height, self.width) + stored + (components,), storage)
 
     size = property(lambda self: self._size)
     width = property(lambda self: self._size[0])
@@ -49,3 +47,12 @@ class Renderbuffer(StrictAttributes):
 
     def release(self):
         pass
+
+
+def stored_samples(samples):
+    """The sample axis of a multisampled image's array: () for samples=0, else (4,): llvmpipe makes samples 1, 2
+    and 4 all 4x (Mesa asks for 1 as 2, then the smallest count supported; notes/llvmpipe-msaa.md section 1), while
+    moderngl's `samples` reports the count asked for. moderngl refuses any other count before GL sees it."""
+    if isinstance(samples, bool) or samples not in (0, 1, 2, 4):
+        raise Error("the number of samples is invalid")       # moderngl's (ctx.max_samples is 4)
+    return (SAMPLES,) if samples else ()

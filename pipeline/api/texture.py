@@ -5,6 +5,7 @@ from ..fragment.render_targets import RenderTarget
 from ..sampling import texel_formats
 from ..sampling import texture_state as ts
 from .errors import Error, as_bytes
+from .renderbuffer import stored_samples
 from .texture_base import (TextureBase, anisotropy_property, check_alignment, check_components, check_size,
                            copy_into, expected_size, pack_rows, parse_rect, repeat_property, unpack_rows)
 
@@ -21,14 +22,17 @@ class Texture(TextureBase):
     def __init__(self, ctx, size, components, data=None, samples=0, alignment=1, dtype="f1"):
         width, height = (int(v) for v in size)
         check_components(components, "texture")
-        if samples:
-            raise Error("texture: multisample textures (samples > 0) are not supported by the emulator")
+        stored = stored_samples(samples)
+        if samples and data is not None:
+            raise Error("multisample textures are not writable directly")      # moderngl's
         check_alignment(alignment, "texture")
         texel_format = texel_formats.texel_format(dtype, "texture")
         if width < 1 or height < 1:
             raise Error(f"texture: the size must be at least 1x1, not {width}x{height}")
         self._size = (width, height)
-        self._start(ctx, components, texel_format, dtype, np.zeros((height, width, components), texel_format.storage))
+        self._samples = samples
+        self._start(ctx, components, texel_format, dtype,
+                    np.zeros((height, width) + stored + (components,), texel_format.storage))
         if data is not None:
             self.write(data, alignment=alignment)
         self._touched()
@@ -36,7 +40,7 @@ class Texture(TextureBase):
     # -- what it is
     width = property(lambda self: self._size[0])
     height = property(lambda self: self._size[1])
-    samples = property(lambda self: 0)
+    samples = property(lambda self: self._samples)   # as asked for; 1, 2 and 4 all store 4 (renderbuffer.py)
     depth = property(lambda self: False)
     repeat_x = repeat_property("x", 0)
     repeat_y = repeat_property("y", 1)
@@ -45,7 +49,8 @@ class Texture(TextureBase):
     # -- as a framebuffer attachment
     @property
     def array(self):
-        """Level 0 (height, width, components) itself: what a framebuffer draws into and reads."""
+        """Level 0 (height, width, components) itself, (height, width, 4 samples, components) if multisampled:
+        what a framebuffer draws into and reads."""
         return self._levels[0]
 
     @property
@@ -83,6 +88,8 @@ class Texture(TextureBase):
 
     def write(self, data, viewport=None, level=0, alignment=1):
         """Writes texels into a level, or into the viewport (x, y, width, height) or (width, height) of it."""
+        if self._samples:
+            raise Error("multisample textures cannot be written directly")    # moderngl's
         self._check_level(level, "texture.write")
         check_alignment(alignment, "texture.write")
         x, y, width, height = self._viewport(viewport, level, "texture.write")
@@ -91,11 +98,18 @@ class Texture(TextureBase):
         self._changed()
 
     def read(self, level=0, alignment=1):
+        if self._samples:
+            raise Error("multisample textures cannot be read directly")       # moderngl's
         self.ctx._flushed()
         self._touched()
         self._check_level(level, "texture.read")
         check_alignment(alignment, "texture.read")
         return self._bytes_out(level, alignment)
+
+    def build_mipmaps(self, base=0, max_level=1000):
+        if self._samples:
+            raise Error("texture.build_mipmaps: a multisample texture has no mipmaps (GL_INVALID_OPERATION)")
+        super().build_mipmaps(base, max_level)
 
     def read_into(self, buffer, level=0, alignment=1, write_offset=0):
         copy_into(buffer, self.read(level, alignment), write_offset, "texture.read_into")

@@ -65,7 +65,10 @@ class RenderTarget:
         return pixels.view(np.uint16) if self.dtype == "f2" else pixels
 
     def kernel_view(self, pixels):
-        """The array the loop writes, over an attachment's (height, width, components) storage."""
+        """The array the loop writes, over an attachment's (height, width, components) storage; a 4x one's
+        (height, width, 4, components) with the samples side by side (raster/multisample.py)."""
+        if pixels.ndim == 4:
+            pixels = pixels.reshape(pixels.shape[0], -1, pixels.shape[3])
         if self.packed:
             return pixels.view(np.uint32).reshape(pixels.shape[:2])
         return self.channel_view(pixels)

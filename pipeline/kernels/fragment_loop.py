@@ -24,6 +24,8 @@ from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
 from ..shading.types import component_type
 from ..api.constants import LINES, POINTS, TRIANGLES
 from ..fragment.render_targets import RGBA8
+from ..raster.multisample import (BOTTOM_LEAK, LEFT_LEAK, PER_SAMPLE, PIXEL_ON_SAMPLES, SAMPLE_OFFSETS,
+                                  SAMPLE_POSITIONS, SAMPLES, SINGLE)
 from .interface import check_template, component_name, user_name
 from .vertex_loop import uniform_loads
 
@@ -47,6 +49,7 @@ def run_fragment_part(part_index, {parameters}):
     half = np.float32(0.5)
     one = np.float32(1.0)
     zero = np.float32(0.0)
+    pixel_centre = {pixel_centre}  # where pixel (0, 0) is in the planes: its centre, or its corner with multisampling
     for part in range(part_index, part_index + 1):
         span_z = np.empty(width, np.float32)
         span_z24 = np.empty(width, np.uint32)
@@ -76,18 +79,18 @@ TRIANGLE_SETUP = check_template('''
                     nonfinite += window[i, c] - window[i, c]
             if nonfinite != zero:
                 continue
-            sy0, sy1, sy2 = snap(window[i0, 1]), snap(window[i1, 1]), snap(window[i2, 1])
+            sy0, sy1, sy2 = {snap}(window[i0, 1]), {snap}(window[i1, 1]), {snap}(window[i2, 1])
             # the scissor box bounds the pixels, as llvmpipe's scissor planes bound coverage (lp_setup_tri.c):
             # a quad's lanes outside it are helpers
-            py_first, py_last = pixel_bounds(sy0, sy1, sy2, height)
-            py_first, py_last = max(py_first, scissor[1]), min(py_last, scissor[3] - 1)
+            py_first, py_last = {pixel_bounds}(sy0, sy1, sy2, height)
+            py_first, py_last = max(py_first, {scissor_y0}), min(py_last, scissor[3] - 1)
             if not owns_rows(part, n_threads, py_first, py_last):
                 continue
             if cull_mode != 0 and through_pipeline[t] and draw_stage_culls(
                     window[i0, 0], window[i0, 1], window[i1, 0], window[i1, 1], window[i2, 0], window[i2, 1],
                     cull_mode, front_is_ccw):
                 continue
-            sx0, sx1, sx2 = snap(window[i0, 0]), snap(window[i1, 0]), snap(window[i2, 0])
+            sx0, sx1, sx2 = {snap}(window[i0, 0]), {snap}(window[i1, 0]), {snap}(window[i2, 0])
             area = signed_area(sx0, sy0, sx1, sy1, sx2, sy2)
             if area == 0:
                 continue
@@ -105,8 +108,8 @@ TRIANGLE_SETUP = check_template('''
             c0, dcdx0, dcdy0 = edge_setup(sx0, sy0, sx1, sy1)
             c1, dcdx1, dcdy1 = edge_setup(sx1, sy1, sx2, sy2)
             c2, dcdx2, dcdy2 = edge_setup(sx2, sy2, sx0, sy0)
-            px_first, px_last = pixel_bounds(sx0, sx1, sx2, width)
-            px_first, px_last = max(px_first, scissor[0]), min(px_last, scissor[2] - 1)
+            px_first, px_last = {pixel_bounds}(sx0, sx1, sx2, width)
+            px_first, px_last = max(px_first, {scissor_x0}), min(px_last, scissor[2] - 1)
             if px_first > px_last:
                 continue
 ''')
@@ -163,13 +166,13 @@ PLANES = check_template('''
                         dx01, dy01, dx20, dy20 = setup_deltas(x0, y0, window[i1, 0], window[i1, 1],
                                                               window[i2, 0], window[i2, 1])
                         z_a0, z_dadx, z_dady = plane(window[i0, 2], window[i1, 2], window[i2, 2],
-                                                     x0, y0, dx01, dy01, dx20, dy20)
+                                                     x0, y0, dx01, dy01, dx20, dy20, pixel_centre)
                         if polygon_offset:  # one per triangle, added to every pixel's z
                             z_offset = depth_offset(x0, y0, window[i0, 2], window[i1, 0], window[i1, 1],
                                                     window[i1, 2], window[i2, 0], window[i2, 1], window[i2, 2],
                                                     offset_units, offset_factor)
                         w_a0, w_dadx, w_dady = plane(window[i0, 3], window[i1, 3], window[i2, 3],
-                                                     x0, y0, dx01, dy01, dx20, dy20)
+                                                     x0, y0, dx01, dy01, dx20, dy20, pixel_centre)
 {plane_setup}
 {stop_after_setup}
 ''')
@@ -203,19 +206,21 @@ LINE_PLANES = check_template('''
 # The fragment stage row by row: each covered span's depth and varyings as arrays, then the shader.
 ROWS = check_template('''
                 for py in range(max(py_first, band << BAND_BITS), min(py_last, ((band + 1) << BAND_BITS) - 1) + 1):
-                    first, last = {span_of_py}
+{row_coverage}
                     if first > last{setup_only_empty}:
                         continue
 {planes}
                     fy = np.float32(py)
+                    at_y = fy{plus_centre}  # where the planes are evaluated: the pixel's centre in their frame
                     for i in range(last - first + 1):  # the span's depth and varyings, as arrays (SIMD)
                         fx = np.float32(first + i)
-                        z = evaluate(z_a0, z_dadx, z_dady, fx, fy)
+                        at_x = fx{plus_centre}
+                        z = evaluate(z_a0, z_dadx, z_dady, at_x, at_y)
                         if polygon_offset:
                             z = z + z_offset
                         span_z[i] = z
                         span_z24[i] = to_z24(z, depth_low, depth_high)
-                        inverse_w = evaluate(w_a0, w_dadx, w_dady, fx, fy)
+                        inverse_w = evaluate(w_a0, w_dadx, w_dady, at_x, at_y)
                         span_inverse_w[i] = inverse_w
                         w = one / inverse_w
 {interpolate}
@@ -230,12 +235,11 @@ ROWS = check_template('''
 QUAD_ROWS = check_template('''
                 band_last = min(py_last, ((band + 1) << BAND_BITS) - 1)
                 for py in range(max(py_first, band << BAND_BITS) & ~1, band_last + 1, 2):
-                    first0, last0 = 1, 0
-                    first1, last1 = 1, 0
+{empty_rows}
                     if py >= py_first:
-                        first0, last0 = {span_of_py}
+{row_coverage}
                     if py + 1 <= band_last:
-                        first1, last1 = {span_of_next_py}
+{next_row_coverage}
                     if first0 > last0 and first1 > last1{setup_only_empty}:
                         continue
 {planes}
@@ -292,17 +296,13 @@ SHADE_SPAN = check_template('''
 SHADE_FRAGMENTS = check_template('''
                     for i in range(last - first + 1):  # each fragment: depth test, shader, output merge
                         px = first + i
-                        z24 = span_z24[i]
-                        if depth_test and not passes(depth_function, z24, depth[py, px]):
-                            continue
+{coverage}
 {stop_after_raster}
 {call_shader}
                         if not alive:
                             continue
 {stop_after_fragment}
 {writes}
-                        if depth_test and depth_write:
-                            depth[py, px] = z24
 ''')
 
 
@@ -350,9 +350,9 @@ def _plane_code(program, primitive):
             weight = " * window[{i}, 3]" if mode == SMOOTH else ""
             corners = ", ".join(f"varyings[{i}, {k}]" + weight.format(i=i) for i in ("i0", "i1", "i2"))
             code["setup"].append(f"                        {a0}, {dadx}, {dady} = plane({corners}, x0, y0, dx01, "
-                                 "dy01, dx20, dy20)")
+                                 "dy01, dx20, dy20, pixel_centre)")
         code["span_arrays"].append(f"        {span} = np.empty(width, np.float32)")
-        code["interpolate"].append(f"                        {span}[i] = evaluate({a0}, {dadx}, {dady}, fx, fy)"
+        code["interpolate"].append(f"                        {span}[i] = evaluate({a0}, {dadx}, {dady}, at_x, at_y)"
                                    + (" * w" if mode == SMOOTH else ""))
         code["varying_loads"].append(f"                        {value} = {span}[i]")
     return code
@@ -394,24 +394,29 @@ def _input_loads(program, indent, primitive, lane=None):
     return loads, arguments
 
 
-def _quad_lanes(program, primitive):
+def _quad_lanes(program, primitive, multisampling):
     """Each lane's position, depth, 1/w, varyings and inputs, and whether it is kept (covered and through the
-    depth test); the shader's arguments, all lanes' inputs then the uniforms."""
+    depth test; with multisampling, keep<lane>_samples says which samples); the shader's arguments, all lanes'
+    inputs then the uniforms."""
     pad = " " * 24
     lines, arguments = [], []
     for lane in range(4):
         dx, dy = lane & 1, lane >> 1
         x, y, name = f"qx + {dx}" if dx else "qx", f"py + {dy}" if dy else "py", f"lane{lane}"
-        first, last = f"first{dy}", f"last{dy}"
+        at_x, at_y = f"{name}_x{_plus_centre(multisampling)}", f"{name}_y{_plus_centre(multisampling)}"
         lines += [f"{pad}{name}_x, {name}_y = np.float32({x}), np.float32({y})",
-                  f"{pad}{name}_z = evaluate(z_a0, z_dadx, z_dady, {name}_x, {name}_y)",
+                  f"{pad}{name}_z = evaluate(z_a0, z_dadx, z_dady, {at_x}, {at_y})",
                   f"{pad}if polygon_offset:",
                   f"{pad}    {name}_z = {name}_z + z_offset",
                   f"{pad}{name}_z24 = to_z24({name}_z, depth_low, depth_high)",
-                  f"{pad}{name}_inverse_w = evaluate(w_a0, w_dadx, w_dady, {name}_x, {name}_y)",
-                  f"{pad}{name}_w = one / {name}_inverse_w",
-                  f"{pad}keep{lane} = {first} <= {x} <= {last} and (not depth_test or passes(depth_function, "
-                  f"{name}_z24, depth[{y}, {x}]))"]
+                  f"{pad}{name}_inverse_w = evaluate(w_a0, w_dadx, w_dady, {at_x}, {at_y})",
+                  f"{pad}{name}_w = one / {name}_inverse_w"]
+        if multisampling == PER_SAMPLE:
+            lines += _sample_coverage(24, x, y, f"{name}_x", f"{name}_y", dy, f"keep{lane}_samples")
+            lines.append(f"{pad}keep{lane} = keep{lane}_samples != 0")
+        else:
+            lines.append(f"{pad}keep{lane} = first{dy} <= {x} <= last{dy} and (not depth_test or passes("
+                         f"depth_function, {name}_z24, depth[{y}, {_pixel_depth(multisampling, x)}]))")
         for k, mode in enumerate(_interpolated(program, primitive)):
             a0, dadx, dady = component_name("a0", k), component_name("dadx", k), component_name("dady", k)
             value = component_name(f"value{lane}", k)
@@ -419,7 +424,7 @@ def _quad_lanes(program, primitive):
                 lines.append(f"{pad}{value} = {a0}")
             else:
                 weight = f" * {name}_w" if mode == SMOOTH else ""
-                lines.append(f"{pad}{value} = evaluate({a0}, {dadx}, {dady}, {name}_x, {name}_y){weight}")
+                lines.append(f"{pad}{value} = evaluate({a0}, {dadx}, {dady}, {at_x}, {at_y}){weight}")
         loads, lane_arguments = _input_loads(program, 24, primitive, lane)
         lines += loads
         arguments += lane_arguments
@@ -437,24 +442,112 @@ def _colour_writes(program, layout, y, x, result, indent):
             for i, target in enumerate(layout[:len(program.fragment.colours)])]
 
 
-def _quad_writes(program, layout):
+def _quad_writes(program, layout, multisampling):
     pad = " " * 24
     lines = []
     for lane in range(4):
         x, y = ("qx + 1" if lane & 1 else "qx"), ("py + 1" if lane >> 1 else "py")
         lines += [f"{pad}if keep{lane} and lane{lane}_alive:",
-                  *_colour_writes(program, layout, y, x, f"lane{lane}_colour", 28),
-                  f"{pad}    if depth_test and depth_write:",
-                  f"{pad}        depth[{y}, {x}] = lane{lane}_z24"]
+                  *_writes(program, layout, multisampling, y, x, f"lane{lane}_colour", f"lane{lane}_z24",
+                           f"keep{lane}_samples", 28)]
     return lines
 
 
-def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), primitive=TRIANGLES):
+def _plus_centre(multisampling):
+    """What turns a pixel's index into where its centre is in the planes' frame (_plane_code)."""
+    return " + half" if multisampling == PER_SAMPLE else ""
+
+
+def _pixel_depth(multisampling, x):
+    """The column of pixel x's depth: its own, or on a 4x target without GL_MULTISAMPLE its sample 0's."""
+    return x if multisampling == SINGLE else f"{SAMPLES} * ({x})"
+
+
+def _row_coverage(multisampling, span, y, row, indent):
+    """Statements setting first<row>, last<row>: the pixels of row y with a covered sample; with multisampling
+    per sample also each sample's span (first<row>_sample<s>, last<row>_sample<s>)."""
+    pad = " " * indent
+    if multisampling != PER_SAMPLE:
+        return [f"{pad}first{row}, last{row} = {span.format(y=y)}"]
+    lines = [f"{pad}first{row}_sample{s}, last{row}_sample{s} = sample_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, "
+             f"dcdx2, dcdy2, {y}, {sx}, {sy}, px_first, px_last)" for s, (sx, sy) in enumerate(SAMPLE_POSITIONS)]
+    spans = ", ".join(f"first{row}_sample{s}, last{row}_sample{s}" for s in range(SAMPLES))
+    return lines + [f"{pad}first{row}, last{row} = covered_pixels({spans})"]
+
+
+def _empty_rows(multisampling):
+    """A quad's rows before they are found to be in the triangle: no pixel (nor sample) covered."""
+    names = [f"first{row}, last{row}" for row in (0, 1)]
+    if multisampling == PER_SAMPLE:
+        names += [f"first{row}_sample{s}, last{row}_sample{s}" for row in (0, 1) for s in range(SAMPLES)]
+    return [f"                    {name} = 1, 0" for name in names]
+
+
+def _sample_coverage(indent, x, y, fx, fy, row, kept):
+    """With multisampling per sample: statements setting `kept` to the mask of pixel (x, y)'s samples covered,
+    inside the scissor as llvmpipe's planes let them (LEFT_LEAK, BOTTOM_LEAK) and through the depth test, and
+    <kept>_z24_<s> to each sample's Z24: z evaluated at the sample (notes/llvmpipe-msaa.md section 4)."""
+    pad = " " * indent
+    lines = [f"{pad}{kept} = " + " | ".join(f"in_span({x}, first{row}_sample{s}, last{row}_sample{s}, {1 << s})"
+                                            for s in range(SAMPLES)),
+             f"{pad}if {x} == scissor[0] - 1:",
+             f"{pad}    {kept} &= {LEFT_LEAK}",
+             f"{pad}if {y} == scissor[1] - 1:",
+             f"{pad}    {kept} &= {BOTTOM_LEAK}"]
+    for s, (offset_x, offset_y) in enumerate(SAMPLE_OFFSETS):
+        z, z24 = f"{kept}_z_{s}", f"{kept}_z24_{s}"
+        lines += [f"{pad}{z} = evaluate(z_a0, z_dadx, z_dady, {fx} + np.float32({float(offset_x)!r}), "
+                  f"{fy} + np.float32({float(offset_y)!r}))",
+                  f"{pad}if polygon_offset:",
+                  f"{pad}    {z} = {z} + z_offset",
+                  f"{pad}{z24} = to_z24({z}, depth_low, depth_high)",
+                  f"{pad}if depth_test and {kept} & {1 << s} and not passes(depth_function, {z24}, "
+                  f"depth[{y}, {SAMPLES} * ({x}) + {s}]):",
+                  f"{pad}    {kept} &= {~(1 << s) & 0xF}"]
+    return lines
+
+
+def _fragment_coverage(multisampling):
+    """The row-by-row loop's test of fragment i (pixel px): covered, and through the depth test, or `continue`."""
+    pad = " " * 24
+    if multisampling == PER_SAMPLE:
+        return [f"{pad}fx = np.float32(px)", *_sample_coverage(24, "px", "py", "fx", "fy", "", "kept_samples"),
+                f"{pad}if kept_samples == 0:", f"{pad}    continue"]
+    return [f"{pad}z24 = span_z24[i]",
+            f"{pad}if depth_test and not passes(depth_function, z24, depth[py, {_pixel_depth(multisampling, 'px')}]):",
+            f"{pad}    continue"]
+
+
+def _writes(program, layout, multisampling, y, x, result, z24, kept, indent):
+    """The statements writing a kept fragment of pixel (x, y): its colour outputs and its depth; on a 4x target
+    into every sample kept (per sample), or every sample, with the depth in sample 0 (GL_MULTISAMPLE off)."""
+    pad = " " * indent
+    if multisampling == SINGLE:
+        return [*_colour_writes(program, layout, y, x, result, indent),
+                f"{pad}if depth_test and depth_write:", f"{pad}    depth[{y}, {x}] = {z24}"]
+    if multisampling == PIXEL_ON_SAMPLES:
+        lines = [line for s in range(SAMPLES)
+                 for line in _colour_writes(program, layout, y, f"{SAMPLES} * ({x}) + {s}", result, indent)]
+        return lines + [f"{pad}if depth_test and depth_write:", f"{pad}    depth[{y}, {SAMPLES} * ({x})] = {z24}"]
+    lines = []
+    for s in range(SAMPLES):
+        column = f"{SAMPLES} * ({x}) + {s}"
+        lines += [f"{pad}if {kept} & {1 << s}:",
+                  *_colour_writes(program, layout, y, column, result, indent + 4),
+                  f"{pad}    if depth_test and depth_write:",
+                  f"{pad}        depth[{y}, {column}] = {kept}_z24_{s}"]
+    return lines
+
+
+def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), primitive=TRIANGLES,
+             multisampling=SINGLE):
     """The loop's source; `variant` is DRAW, or the stage (STAGES) after which a timing variant stops; `quads`:
     the shader is in lockstep over 2x2 quads (compiler/quads.py); `layout`: the colour attachments' formats
     (render_targets.RenderTarget each); `primitive`: TRIANGLES, POINTS (rows (v, v, v)) or LINES (rows
-    (v0, v1, v1))."""
+    (v0, v1, v1)); `multisampling`: raster.multisample's SINGLE, PER_SAMPLE (triangles only) or
+    PIXEL_ON_SAMPLES."""
     assert variant in STAGES, variant
+    assert multisampling != PER_SAMPLE or primitive == TRIANGLES, "multisampled points and lines"
     shader = program.fragment
     code = _plane_code(program, primitive)
     setup_only = variant == "setup"
@@ -466,35 +559,47 @@ def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), pri
                                          "dcdx3, dcdy3, {y}, px_first, px_last)")}[primitive]
     planes = plane_template.format(plane_setup="\n".join(code["setup"]) or "                        pass",
                                    stop_after_setup=_stop(variant, "setup", "break", 20)).strip("\n")
-    spans = {"span_of_py": span.format(y="py"), "span_of_next_py": span.format(y="py + 1")}
     if quads:
-        lanes, arguments = _quad_lanes(program, primitive)
+        lanes, arguments = _quad_lanes(program, primitive, multisampling)
         rows = QUAD_ROWS.format(
-            planes=planes, **spans, lanes="\n".join(lanes), shader_arguments=", ".join(arguments),
+            planes=planes, lanes="\n".join(lanes), shader_arguments=", ".join(arguments),
+            empty_rows="\n".join(_empty_rows(multisampling)),
+            row_coverage="\n".join(_row_coverage(multisampling, span, "py", 0, 24)),
+            next_row_coverage="\n".join(_row_coverage(multisampling, span, "py + 1", 1, 24)),
             results=", ".join(f"lane{lane}_colour, lane{lane}_alive" for lane in range(4)),
-            writes="\n".join(_quad_writes(program, layout)), setup_only_empty=" and planes_ready" if setup_only else "",
+            writes="\n".join(_quad_writes(program, layout, multisampling)),
+            setup_only_empty=" and planes_ready" if setup_only else "",
             stop_after_raster=_stop(variant, "raster", "continue", 24),
             stop_after_fragment=_stop(variant, "fragment", "continue", 24))
     else:
         inputs, arguments = _input_loads(program, 24, primitive)
         arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
-        span = shader.straight_line and layout == (RGBA8,) and len(shader.colours) == 1  # packed RGBA8 spans
-        indent = 20 if span else 24
+        by_span = (shader.straight_line and layout == (RGBA8,) and len(shader.colours) == 1  # packed RGBA8 spans
+                   and multisampling == SINGLE)
+        indent = 20 if by_span else 24
         call_shader = CALL_SHADER.format(
             varying_loads="\n".join(code["varying_loads"]) or "                        pass",
             input_loads="\n".join(inputs) or "                        pass",
             shader_arguments=", ".join(arguments)).strip("\n")
-        shading = (SHADE_SPAN if span else SHADE_FRAGMENTS).format(
-            call_shader=call_shader, writes="\n".join(_colour_writes(program, layout, "py", "px", "out_color", 24)),
+        shading = (SHADE_SPAN if by_span else SHADE_FRAGMENTS).format(
+            call_shader=call_shader, coverage="\n".join(_fragment_coverage(multisampling)),
+            writes="\n".join(_writes(program, layout, multisampling, "py", "px", "out_color", "z24", "kept_samples", 24)),
             stop_after_raster=_stop(variant, "raster", "continue", indent),
             stop_after_fragment=_stop(variant, "fragment", "continue", indent)).strip("\n")
         rows = ROWS.format(planes=planes, shading=shading, interpolate="\n".join(code["interpolate"]) or
                            "                        pass", setup_only_empty=" and planes_ready" if setup_only else "",
-                           **spans)
+                           row_coverage="\n".join(_row_coverage(multisampling, span, "py", "", 20)),
+                           plus_centre=_plus_centre(multisampling))
+    per_sample = multisampling == PER_SAMPLE
     return LOOP.format(
         parameters=interface.parameter_list,
         rows=rows.strip("\n"),
-        primitive_setup=setup.strip("\n"),
+        pixel_centre="zero" if per_sample else "half",
+        primitive_setup=setup.strip("\n").format(  # llvmpipe's snapping and bounds, per sample or per pixel
+            snap="snap_at_corner" if per_sample else "snap",
+            pixel_bounds="corner_pixel_bounds" if per_sample else "pixel_bounds",
+            scissor_x0="leaky_scissor_start(scissor[0])" if per_sample else "scissor[0]",
+            scissor_y0="leaky_scissor_start(scissor[1])" if per_sample else "scissor[1]"),
         uniform_loads=uniform_loads(program, shader, "    "),
         plane_defaults="\n".join(code["defaults"]) or "            pass",
         span_arrays="\n".join(code["span_arrays"]) or "        pass",

@@ -1,8 +1,10 @@
 """Attribute interpolation with llvmpipe's plane equations (lp_state_setup.c, lp_bld_interp.c).
 
 Setup works on the unsnapped float32 window positions of the (re-ordered) triangle, every operation a
-separate float32 step; a plane is (a0, dadx, dady) with a0 the value at the centre of pixel (0, 0). Per pixel
-the value is fma(dady, y, fma(dadx, x, a0)). Perspective-correct attributes are pre-multiplied by 1/w at the
+separate float32 step; a plane is (a0, dadx, dady) with a0 the value at the centre of pixel (0, 0), or with
+multisampling at its corner (lp_state_setup.c:567: pixel_center 0). Per pixel the value is
+fma(dady, y, fma(dadx, x, a0)) at the pixel's index, or with multisampling at index + 0.5 (lp_bld_interp.c
+attribs_update_simple). Perspective-correct attributes are pre-multiplied by 1/w at the
 vertices and multiplied by the reciprocal of the interpolated 1/w per pixel.
 """
 import numpy as np
@@ -10,7 +12,7 @@ import numpy as np
 from ..shading.llvmpipe_math import fused_multiply_add as fma
 from ..kernels.jit import kernel
 
-_HALF = np.float32(0.5)
+PIXEL_CENTRE = np.float32(0.5)  # where a 1x plane's a0 is: pixel (0, 0)'s centre
 _ONE = np.float32(1.0)
 
 
@@ -48,13 +50,14 @@ def depth_offset_units(units):
 
 
 @kernel
-def plane(a0, a1, a2, x0, y0, dx01, dy01, dx20, dy20):
-    """(a0', dadx, dady) of the attribute with vertex values a0, a1, a2; deltas from setup_deltas."""
+def plane(a0, a1, a2, x0, y0, dx01, dy01, dx20, dy20, centre):
+    """(a0', dadx, dady) of the attribute with vertex values a0, a1, a2; deltas from setup_deltas; a0' at
+    (centre, centre) of pixel (0, 0)."""
     da01 = a0 - a1
     da20 = a2 - a0
     dadx = da01 * dy20 - da20 * dy01
     dady = da20 * dx01 - da01 * dx20
-    return a0 - (dadx * (x0 - _HALF) + dady * (y0 - _HALF)), dadx, dady
+    return a0 - (dadx * (x0 - centre) + dady * (y0 - centre)), dadx, dady
 
 
 @kernel

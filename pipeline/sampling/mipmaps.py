@@ -16,7 +16,7 @@ from numba.extending import register_jitable
 from ..kernels.denormals import flush_denormals, restore_fp_state
 
 from ..kernels.jit import kernel
-from ..raster.interpolation import evaluate, plane, setup_deltas
+from ..raster.interpolation import PIXEL_CENTRE, evaluate, plane, setup_deltas
 from ..raster.rasterizer import covered_span, edge_setup, pixel_bounds, signed_area, snap
 from . import eight_bit, float_path
 from . import texture_state as ts
@@ -70,9 +70,9 @@ def _draw_texcoords(window, texcoords, triangles, s, t):
         x0, y0 = window[i0, 0], window[i0, 1]
         dx01, dy01, dx20, dy20 = setup_deltas(x0, y0, window[i1, 0], window[i1, 1], window[i2, 0], window[i2, 1])
         s_a0, s_dadx, s_dady = plane(texcoords[i0, 0], texcoords[i1, 0], texcoords[i2, 0],
-                                     x0, y0, dx01, dy01, dx20, dy20)
+                                     x0, y0, dx01, dy01, dx20, dy20, PIXEL_CENTRE)
         t_a0, t_dadx, t_dady = plane(texcoords[i0, 1], texcoords[i1, 1], texcoords[i2, 1],
-                                     x0, y0, dx01, dy01, dx20, dy20)
+                                     x0, y0, dx01, dy01, dx20, dy20, PIXEL_CENTRE)
         for py in range(py_first, py_last + 1):
             first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, px_first, px_last)
             fy = np.float32(py)
