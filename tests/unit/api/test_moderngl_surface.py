@@ -159,6 +159,7 @@ RELEASE = Inert("object lifetime only: the emulator's objects are Python objects
                 "(moderngl also makes a released object unusable; here it stays usable)")
 SCENES = "tests/scenes/"
 API = "tests/unit/api/test_context.py::"
+MSAA = "tests/conformance/test_msaa.py::test_every_sample_and_the_resolve_as_llvmpipe"
 
 # moderngl's constants the emulator has (pipeline and ctx), and those it lacks
 _CONSTANTS = """NOTHING BLEND DEPTH_TEST CULL_FACE RASTERIZER_DISCARD PROGRAM_POINT_SIZE POINTS LINES LINE_LOOP
@@ -191,17 +192,17 @@ CONTEXT = {
     "blend_func": Drawn(SCENES + "blending.py", refused=(Refused(setting("blend_func", (1, 12345)), "blend_func"),)),
     "blend_equation": Drawn(SCENES + "blending.py",
                             refused=(Refused(setting("blend_equation", 1), "blend_equation"),)),
-    # GL_MULTISAMPLE acts on multisampled framebuffers only (llvmpipe rasterizes per sample when it is on and the
-    # framebuffer has samples: notes/llvmpipe-msaa.md section 2); the emulator makes none (samples=0 only, below)
-    "multisample": Inert("acts on multisampled framebuffers only, which the emulator refuses",
-                         all_of(setting("multisample", False), setting("multisample", True),
-                                raises(pipeline.Error, "multisample", setting("multisample", 1)))),
+    # GL_MULTISAMPLE: per-sample rasterization of a 4x framebuffer when on (notes/llvmpipe-msaa.md section 6)
+    "multisample": Drawn(MSAA, "multisample=False", refused=(Refused(setting("multisample", 1), "multisample"),)),
     "provoking_vertex": Drawn(SCENES + "provoking_vertex.py"),
     "polygon_offset": Drawn(SCENES + "polygon_offset.py"),
     "viewport": Drawn(SCENES + "blending.py", "ctx.viewport =",
                       refused=(Refused(setting("viewport", (4, 4)), "viewport"),)),
     "scissor": Drawn(SCENES + "scissor.py"),
-    **{name: ABSENT for name in ("max_samples", "max_integer_samples", "max_texture_units", "max_label_length",
+    **{name: Inert("llvmpipe's limit, read-only", all_of(reads(lambda o, name=name: getattr(o.ctx, name), 4),
+                                                          read_only(name, lambda o: o.ctx)))
+       for name in ("max_samples", "max_integer_samples")},
+    **{name: ABSENT for name in ("max_texture_units", "max_label_length",
                                  "max_debug_message_length", "max_debug_group_stack_depth", "max_anisotropy",
                                  "default_texture_unit", "screen")},
     "wireframe": Drawn(SCENES + "wireframe.py"),
@@ -236,7 +237,7 @@ CONTEXT = {
     "external_buffer": ABSENT, "external_texture": ABSENT,
     "texture": Drawn("tests/unit/api/test_textures.py::test_texels_written_are_read_back_as_in_moderngl",
                      "ctx.texture(", refused=(
-                         Refused(lambda o: o.ctx.texture((2, 2), 4, samples=4), "samples"),
+                         Refused(lambda o: o.ctx.texture((2, 2), 4, samples=3), "samples"),
                          Refused(lambda o: o.ctx.texture((2, 2), 4, internal_format=0x8058), "internal_format"),
                          Refused(lambda o: o.ctx.texture((2, 2), 4, renderbuffer=True), "renderbuffer"))),
     "texture_array": Drawn("tests/unit/api/test_texture_targets.py::test_array_layers_written_and_read_back_as_in_"
@@ -247,7 +248,7 @@ CONTEXT = {
                                                        "internal_format"),)),
     "depth_texture": Drawn("tests/unit/api/test_texture_targets.py::test_depth_texels_are_stored_as_z24_and_read_back_"
                            "as_in_moderngl", refused=(
-                               Refused(lambda o: o.ctx.depth_texture((2, 2), samples=4), "samples"),
+                               Refused(lambda o: o.ctx.depth_texture((2, 2), samples=8), "samples"),
                                Refused(lambda o: o.ctx.depth_texture((2, 2), renderbuffer=True), "renderbuffer"))),
     "depth_texture_cube": Drawn("tests/unit/api/test_texture_targets.py::test_depth_cube_faces_are_stored_as_z24_and_"
                                 "read_back_as_in_moderngl"),
@@ -269,18 +270,18 @@ CONTEXT = {
                                  program_with(fragment_outputs={})))),
     "query": ABSENT, "scope": ABSENT,
     "simple_framebuffer": Drawn(API + "test_masks_and_read_options", refused=(
-        Refused(lambda o: o.ctx.simple_framebuffer((2, 2), samples=1), "samples"),)),
+        Refused(lambda o: o.ctx.simple_framebuffer((2, 2), samples=3), "samples"),)),
     "framebuffer": Drawn("tests/conformance/test_render_targets.py::test_mixed_formats_as_llvmpipe_writes_them",
                          "ctx.framebuffer("),
     "empty_framebuffer": ABSENT,
-    # llvmpipe makes samples 1, 2 and 4 all 4x MSAA (notes/llvmpipe-msaa.md section 1): only 0 is drawn
+    # samples 0 (1x) and, as in llvmpipe, 1, 2 and 4 (all 4x MSAA, notes/llvmpipe-msaa.md section 1)
     "renderbuffer": Drawn("tests/conformance/test_render_targets.py::test_mixed_formats_as_llvmpipe_writes_them",
                           "ctx.renderbuffer(", refused=(
-                              Refused(lambda o: o.ctx.renderbuffer((2, 2), samples=1), "samples"),
-                              Refused(lambda o: o.ctx.renderbuffer((2, 2), samples=4), "samples"))),
+                              Refused(lambda o: o.ctx.renderbuffer((2, 2), samples=3), "samples"),
+                              Refused(lambda o: o.ctx.renderbuffer((2, 2), samples=8), "samples"))),
     "depth_renderbuffer": Drawn("tests/conformance/test_render_targets.py::test_mixed_formats_as_llvmpipe_writes_them",
                                 "ctx.depth_renderbuffer(", refused=(
-                                    Refused(lambda o: o.ctx.depth_renderbuffer((2, 2), samples=1), "samples"),)),
+                                    Refused(lambda o: o.ctx.depth_renderbuffer((2, 2), samples=16), "samples"),)),
     "compute_shader": ABSENT,
     "sampler": Drawn(SCENES + "texture_wraps.py", "ctx.sampler(", refused=(
         Refused(lambda o: o.ctx.sampler(anisotropy=4.0), "anisotropy"),)),
@@ -302,8 +303,8 @@ FRAMEBUFFER = {
                         refused=(Refused(setting("depth_mask", 0, lambda o: o.fbo), "depth_mask"),)),
     # what the framebuffer was made of: read-only, as in moderngl
     **{name: Inert("a read-only description of the attachments", read_only(name, lambda o: o.fbo))
-       for name in ("width", "height", "size", "color_attachments", "depth_attachment")},
-    "samples": ABSENT, "bits": ABSENT,
+       for name in ("width", "height", "size", "samples", "color_attachments", "depth_attachment")},
+    "bits": ABSENT,
     **_HANDLES,
     "ctx": OWNER, "extra": USER_DATA,
     "clear": Drawn(API + "test_viewport_belongs_to_the_framebuffer_and_clear_ignores_it", ".clear("),
