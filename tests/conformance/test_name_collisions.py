@@ -14,6 +14,8 @@ import keyword
 import numpy as np
 import pytest
 
+from pipeline.api.constants import LINES, POINTS, TRIANGLES
+from pipeline.raster.multisample import PER_SAMPLE, PIXEL_ON_SAMPLES, SINGLE
 from pipeline.fragment.render_targets import RGBA8, RenderTarget
 from pipeline.compiler import kernel_module
 from pipeline.compiler.link import link
@@ -53,16 +55,19 @@ def _testable(name):
 
 def generated_identifiers():
     """(identifiers of the vertex loop and the module, identifiers of the whole generated module), for the
-    three fragment-loop paths, with points, and into a float attachment."""
+    three fragment-loop paths, with points and lines, into a float attachment, and multisampled."""
     vertex_scope, everything = set(), set()
     float_target = (RenderTarget("f4", 4),)
-    for shaders, quads, layout, points in ((straight_line, False, (RGBA8,), False),
-                                           (with_branch, False, float_target, False),
-                                           (with_derivative, True, (RGBA8,), False),
-                                           (straight_line, False, (RGBA8,), True),
-                                           (with_derivative, True, float_target, True)):
+    for shaders, quads, layout, primitive, multisampling in (
+            (straight_line, False, (RGBA8,), TRIANGLES, SINGLE),
+            (with_branch, False, float_target, TRIANGLES, PER_SAMPLE),
+            (with_derivative, True, (RGBA8,), TRIANGLES, PER_SAMPLE),
+            (straight_line, False, (RGBA8,), POINTS, PIXEL_ON_SAMPLES),
+            (with_derivative, True, float_target, LINES, SINGLE),
+            (with_derivative, True, float_target, POINTS, PIXEL_ON_SAMPLES)):
         program = link(shaders.vertex, shaders.fragment)
-        tree = ast.parse(kernel_module._module_source(program, "0" * 24, "output", quads, layout, points))
+        tree = ast.parse(kernel_module._module_source(program, "0" * 24, "output", quads, layout, primitive,
+                                                      multisampling))
         names = lambda node: {n.id for n in ast.walk(node) if isinstance(n, ast.Name)} | {
             a.arg for n in ast.walk(node) if isinstance(n, ast.FunctionDef) for a in n.args.args} | {
             (alias.asname or alias.name).split(".")[0] for n in ast.walk(node)
@@ -183,11 +188,16 @@ def test_user_names_draw_as_llvmpipe(index, tmp_path):
                 prog[name].value = (k % 50 + 1) / 8192
             fmt = "2f " + " ".join("f" for _ in attributes[1:])
             vao = ctx.vertex_array(prog, [(ctx.buffer(vertices.tobytes()), fmt, *attributes)])
-            fbo = ctx.simple_framebuffer((64, 48))
+            multisampled = index % 2 == 1          # every other program also through the 4x loop's names
+            fbo = ctx.simple_framebuffer((64, 48), samples=4 if multisampled else 0)
             fbo.use()
             fbo.clear(0.0, 0.0, 0.0, 0.0)
             vao.render()
-            return fbo
+            if not multisampled:
+                return fbo
+            resolved = ctx.simple_framebuffer((64, 48))
+            ctx.copy_framebuffer(resolved, fbo)
+            return resolved
 
     emulator, reference = render_both(Scene)
     assert np.array_equal(emulator, reference), f"{np.mean(emulator == reference):.1%} of bytes match"
