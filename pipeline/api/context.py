@@ -587,7 +587,7 @@ def _depth_bounds(viewport_box, depth_range):
 def _check_outputs(program, layout, state):
     """The fragment shader's outputs fit the framebuffer's attachments: an output's kind (float, int, uint)
     is its attachment's (GL leaves a mismatch undefined), every attachment that may be written has an output
-    (GL leaves it undefined: llvmpipe writes stack garbage), and blending is drawn as llvmpipe draws it."""
+    (GL leaves it undefined: llvmpipe writes stack garbage)."""
     outputs = program._linked.fragment.colours
     for i, target in enumerate(layout):
         if i >= len(outputs):
@@ -600,9 +600,6 @@ def _check_outputs(program, layout, state):
         if kind != target.output_kind:
             raise Error(f"render: output {outputs[i].name!r} is {outputs[i].type}, but colour attachment {i} is "
                         f"{target}: it takes a {target.output_kind} output (GL leaves a mismatch undefined)")
-        if state.blending and target.output_kind == "float" and not target.blends:
-            raise Error(f"render: blending into colour attachment {i}, {target}, is not supported by the emulator "
-                        "yet (RGBA8 and RGBA32F are)")
 
 
 def _pixel_box(scissor, size):

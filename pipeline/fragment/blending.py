@@ -35,7 +35,7 @@ def blend_state(blend_func, blend_equation):
 
 
 @register_jitable
-def _byte(word, channel):
+def channel_byte(word, channel):
     return np.int64((word >> np.uint32(8 * channel)) & np.uint32(255))
 
 
@@ -46,40 +46,40 @@ def mul_norm(x, factor):
 
 
 @register_jitable
-def _factor(code, channel, source, destination, color):
+def factor_byte(code, channel, source, destination, color):
     """The factor's byte for one channel (3: alpha)."""
     if code == gl.ZERO:
         return 0
     if code == gl.ONE:
         return 255
     if code == gl.SRC_ALPHA_SATURATE:
-        return 255 if channel == 3 else min(_byte(source, 3), 255 - _byte(destination, 3))
+        return 255 if channel == 3 else min(channel_byte(source, 3), 255 - channel_byte(destination, 3))
     if code == gl.SRC_COLOR or code == gl.ONE_MINUS_SRC_COLOR:
-        value = _byte(source, channel)
+        value = channel_byte(source, channel)
     elif code == gl.SRC_ALPHA or code == gl.ONE_MINUS_SRC_ALPHA:
-        value = _byte(source, 3)
+        value = channel_byte(source, 3)
     elif code == gl.DST_COLOR or code == gl.ONE_MINUS_DST_COLOR:
-        value = _byte(destination, channel)
+        value = channel_byte(destination, channel)
     elif code == gl.DST_ALPHA or code == gl.ONE_MINUS_DST_ALPHA:
-        value = _byte(destination, 3)
+        value = channel_byte(destination, 3)
     elif code == gl.CONSTANT_COLOR or code == gl.ONE_MINUS_CONSTANT_COLOR:
-        value = _byte(color, channel)
+        value = channel_byte(color, channel)
     else:
-        value = _byte(color, 3)
+        value = channel_byte(color, 3)
     one_minus = code in (gl.ONE_MINUS_SRC_COLOR, gl.ONE_MINUS_SRC_ALPHA, gl.ONE_MINUS_DST_COLOR,
                          gl.ONE_MINUS_DST_ALPHA, gl.ONE_MINUS_CONSTANT_COLOR, gl.ONE_MINUS_CONSTANT_ALPHA)
     return 255 - value if one_minus else value
 
 
 @register_jitable
-def _channel(channel, source, destination, color, source_factor, destination_factor, equation):
-    s, d = _byte(source, channel), _byte(destination, channel)
+def blended_byte(channel, source, destination, color, source_factor, destination_factor, equation):
+    s, d = channel_byte(source, channel), channel_byte(destination, channel)
     if equation == gl.MIN:
         return min(s, d)
     if equation == gl.MAX:
         return max(s, d)
-    ts = mul_norm(s, _factor(source_factor, channel, source, destination, color))
-    td = mul_norm(d, _factor(destination_factor, channel, source, destination, color))
+    ts = mul_norm(s, factor_byte(source_factor, channel, source, destination, color))
+    td = mul_norm(d, factor_byte(destination_factor, channel, source, destination, color))
     if equation == gl.FUNC_ADD:
         return min(ts + td, 255)
     if equation == gl.FUNC_SUBTRACT:
@@ -97,7 +97,7 @@ def blended(stored, packed, blending, state):
     result = np.uint32(0)
     for channel in range(4):
         alpha = channel == 3
-        value = _channel(channel, packed, stored, color, state[ALPHA_SOURCE if alpha else RGB_SOURCE],
+        value = blended_byte(channel, packed, stored, color, state[ALPHA_SOURCE if alpha else RGB_SOURCE],
                          state[ALPHA_DESTINATION if alpha else RGB_DESTINATION],
                          state[ALPHA_EQUATION if alpha else RGB_EQUATION])
         result |= np.uint32(value) << np.uint32(8 * channel)

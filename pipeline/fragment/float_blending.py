@@ -26,14 +26,15 @@ def _side(rgb, alpha):
 
 
 @register_jitable
-def _factors(equation, source, destination):
+def factors_of(equation, source, destination):
+    """A part's factors: MIN and MAX make them ONE (st_atom_blend.c)."""
     if equation == gl.MIN or equation == gl.MAX:
         return gl.ONE, gl.ONE
     return source, destination
 
 
 @register_jitable
-def _factor(code, channel, s, d, s_alpha, d_alpha):
+def factor_value(code, channel, s, d, s_alpha, d_alpha):
     one = np.float32(1.0)
     if code == gl.ZERO:
         return np.float32(0.0)
@@ -62,16 +63,24 @@ def _factor(code, channel, s, d, s_alpha, d_alpha):
 @register_jitable
 def blended_channel(channel, s, d, s_alpha, d_alpha, state):
     """One channel (3: alpha) of the blended float colour: source s over the stored d."""
+    # the factors as llvmpipe gets them: MIN and MAX make their part's ONE (st_atom_blend.c), which the other
+    # part's shortcuts see too
+    rgb_source, rgb_destination = factors_of(state[RGB_EQUATION], state[RGB_SOURCE], state[RGB_DESTINATION])
+    alpha_source, alpha_destination = factors_of(state[ALPHA_EQUATION], state[ALPHA_SOURCE], state[ALPHA_DESTINATION])
+    return blended_with(channel, s, d, s_alpha, d_alpha, rgb_source, rgb_destination, alpha_source,
+                        alpha_destination, state[RGB_EQUATION], state[ALPHA_EQUATION])
+
+
+@register_jitable
+def blended_with(channel, s, d, s_alpha, d_alpha, rgb_source, rgb_destination, alpha_source, alpha_destination,
+                 rgb_equation, alpha_equation):
+    """blended_channel with the factors and equations given (as llvmpipe's blend state has them)."""
     alpha = channel == 3
-    equation = state[ALPHA_EQUATION if alpha else RGB_EQUATION]
+    equation = alpha_equation if alpha else rgb_equation
     if equation == gl.MIN:
         return s if s < d else d
     if equation == gl.MAX:
         return s if s > d else d
-    # the factors as llvmpipe gets them: MIN and MAX make their part's ONE (st_atom_blend.c), which the other
-    # part's shortcuts see too
-    rgb_source, rgb_destination = _factors(state[RGB_EQUATION], state[RGB_SOURCE], state[RGB_DESTINATION])
-    alpha_source, alpha_destination = _factors(state[ALPHA_EQUATION], state[ALPHA_SOURCE], state[ALPHA_DESTINATION])
     source_factor = alpha_source if alpha else rgb_source
     destination_factor = alpha_destination if alpha else rgb_destination
     source_side = _side(rgb_source, alpha_source)
@@ -88,11 +97,11 @@ def blended_channel(channel, s, d, s_alpha, d_alpha, state):
             return zero
         if source_side == _ONE_SIDE:
             return combined
-        return combined * _factor(source_factor, channel, s, d, s_alpha, d_alpha)
+        return combined * factor_value(source_factor, channel, s, d, s_alpha, d_alpha)
     ts = s if source_side == _ONE_SIDE else \
-        s * _factor(source_factor, channel, s, d, s_alpha, d_alpha)
+        s * factor_value(source_factor, channel, s, d, s_alpha, d_alpha)
     td = d if destination_side == _ONE_SIDE else \
-        d * _factor(destination_factor, channel, s, d, s_alpha, d_alpha)
+        d * factor_value(destination_factor, channel, s, d, s_alpha, d_alpha)
     no_source, no_destination = source_side == _ZERO_SIDE, destination_side == _ZERO_SIDE
     if equation == gl.FUNC_ADD:
         if no_source:

@@ -7,9 +7,12 @@ bits; an output's extra components are dropped (the shader pads a short one with
   arithmetic (blending.py); the 1-3 component forms are bytes.
 - 'f4': the float32 bits as they are; blending in float32 (float_blending.py).
 - 'f2': each float32 narrowed to half rounding toward zero (vcvtps2ph, imm 3; lp_bld_conv.c:183), kept as
-  its bits (uint16).
+  its bits (uint16); blending in float32 on the stored halves widened, with denormals kept (llvmpipe clears
+  DAZ and FTZ around it, lp_state_fs.c:2458-2461), the result narrowed as above.
 - integer dtypes: the output's bits saturated to the format's range (lp_bld_conv.c:816-846); 32-bit ones
   stored as they are. GL ignores blending for them.
+
+A format without alpha (1-3 components) blends by alphaless_blending.py's rules.
 
 A format is part of the fragment loop's key (state.py's rule): `write_source` gives the statement the loop
 generator writes for it, so each layout of attachments has its own loop."""
@@ -18,11 +21,13 @@ from dataclasses import dataclass
 import numpy as np
 from numba.extending import register_jitable
 
+from ..kernels.denormals import keep_denormals, restore_fp_state
 from ..kernels.jit import kernel
 from ..sampling import texel_formats
-from ..shading.integer import floatBitsToInt
+from ..shading.integer import floatBitsToInt, intBitsToFloat
+from . import alphaless_blending
 from .float_blending import blended_channel
-from .pixel_formats import to_unorm8
+from .pixel_formats import pack_unorm8, to_unorm8
 
 _INTEGER_RANGES = {"u1": (0, 255), "u2": (0, 65535), "i1": (-128, 127), "i2": (-32768, 32767)}
 
@@ -47,11 +52,6 @@ class RenderTarget:
         """The component type of the shader output that may be written to it (GLSL 3.30 section 4.3.6)."""
         return {texel_formats.INT: "int", texel_formats.UINT: "uint"}.get(self.texel_format.kind, "float")
 
-    @property
-    def blends(self):
-        """Whether the emulator blends into it as llvmpipe does: RGBA8 and RGBA32F (the other float formats take
-        other shortcuts, notes/llvmpipe-render-targets.md section 5: refused; GL does not blend integers)."""
-        return self.packed or (self.dtype == "f4" and self.components == 4)
 
     @property
     def kernel_array(self):
@@ -79,11 +79,11 @@ class RenderTarget:
             return (f"old = {target}[{y}, {x}]; {target}[{y}, {x}] = merge(old, blended(old, pack_unorm8({colour}), "
                     f"blending, blend_state), {mask})")
         if self.dtype == "f1":
-            return f"write_unorm8({target}, {y}, {x}, {colour}, {mask})"
+            return f"write_unorm8({target}, {y}, {x}, {colour}, {mask}, blending, blend_state)"
         if self.dtype == "f4":
             return f"write_float({target}, {y}, {x}, {colour}, {mask}, blending, blend_state)"
         if self.dtype == "f2":
-            return f"write_half({target}, {y}, {x}, {colour}, {mask})"
+            return f"write_half({target}, {y}, {x}, {colour}, {mask}, blending, blend_state)"
         if self.dtype in _INTEGER_RANGES:
             low, high = _INTEGER_RANGES[self.dtype]
             return f"write_saturated({target}, {y}, {x}, {colour}, {mask}, {low}, {high})"
@@ -107,9 +107,21 @@ def _on(mask, channel):
 
 
 @register_jitable
-def write_unorm8(target, y, x, colour, mask):
+def write_unorm8(target, y, x, colour, mask, blending, blend_state):
+    """1-3 component UNORM8 (RGBA8 is written packed)."""
     values = _channels(colour)
-    for c in range(target.shape[2]):
+    n_channels = target.shape[2]
+    if blending:                                   # bytes in, bytes out: the stored ones, alpha 255
+        source = pack_unorm8(colour)
+        stored = np.uint32(0xFF000000)
+        for c in range(n_channels):
+            stored |= np.uint32(target[y, x, c]) << np.uint32(8 * c)
+        for c in range(n_channels):
+            if _on(mask, c):
+                target[y, x, c] = np.uint8(alphaless_blending.unorm8_channel(c, source, stored, n_channels,
+                                                                             blend_state))
+        return
+    for c in range(n_channels):
         if _on(mask, c):
             target[y, x, c] = np.uint8(to_unorm8(values[c]))
 
@@ -117,15 +129,17 @@ def write_unorm8(target, y, x, colour, mask):
 @register_jitable
 def write_float(target, y, x, colour, mask, blending, blend_state):
     values = _channels(colour)
-    if blending:  # RGBA32F only (RenderTarget.blends)
+    n_channels = target.shape[2]
+    if blending and n_channels == 4:
         old = (target[y, x, 0], target[y, x, 1], target[y, x, 2], target[y, x, 3])
         for c in range(4):
             if _on(mask, c):
                 target[y, x, c] = blended_channel(c, values[c], old[c], values[3], old[3], blend_state)
         return
-    for c in range(target.shape[2]):
+    for c in range(n_channels):
         if _on(mask, c):
-            target[y, x, c] = values[c]
+            target[y, x, c] = alphaless_blending.float_channel(c, values[c], target[y, x, c], values[3], n_channels,
+                                                               blend_state) if blending else values[c]
 
 
 @register_jitable
@@ -153,9 +167,36 @@ def half_bits(value):
 
 
 @register_jitable
-def write_half(target, y, x, colour, mask):
+def half_value(bits):
+    """The float32 of a half's bits, exactly (vcvtph2ps)."""
+    bits = np.uint32(bits)
+    sign = (bits & np.uint32(0x8000)) << np.uint32(16)
+    exponent = (bits >> np.uint32(10)) & np.uint32(0x1F)
+    mantissa = bits & np.uint32(0x3FF)
+    if exponent == 0:                             # zero or subnormal: mantissa * 2^-24, a normal float32
+        magnitude = np.float32(mantissa) * np.float32(2.0 ** -24)
+        return -magnitude if sign else magnitude
+    if exponent == 31:
+        return intBitsToFloat(np.int64(sign | np.uint32(0x7F800000) | (mantissa << np.uint32(13))))
+    return intBitsToFloat(np.int64(sign | ((exponent + np.uint32(112)) << np.uint32(23)) | (mantissa << np.uint32(13))))
+
+
+@register_jitable
+def write_half(target, y, x, colour, mask, blending, blend_state):
     values = _channels(colour)
-    for c in range(target.shape[2]):
+    n_channels = target.shape[2]
+    if blending:
+        fp_state = keep_denormals()
+        d_alpha = half_value(target[y, x, 3]) if n_channels == 4 else np.float32(1.0)
+        for c in range(n_channels):
+            if _on(mask, c):
+                d = d_alpha if c == 3 else half_value(target[y, x, c])
+                result = blended_channel(c, values[c], d, values[3], d_alpha, blend_state) if n_channels == 4 else \
+                    alphaless_blending.float_channel(c, values[c], d, values[3], n_channels, blend_state)
+                target[y, x, c] = half_bits(result)
+        restore_fp_state(fp_state)
+        return
+    for c in range(n_channels):
         if _on(mask, c):
             target[y, x, c] = half_bits(values[c])
 

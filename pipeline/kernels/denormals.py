@@ -41,6 +41,21 @@ def _set_daz_ftz(typingctx):
 
 
 @intrinsic
+def _clear_daz_ftz(typingctx):
+    """Clears DAZ and FTZ; returns the MXCSR before."""
+    def codegen(context, builder, signature, arguments):
+        if not X86:
+            return ir.Constant(ir.IntType(32), 0)
+        slot = cgutils.alloca_once(builder, ir.IntType(32))
+        _mxcsr_call(builder, "stmxcsr", slot)
+        before = builder.load(slot)
+        builder.store(builder.and_(before, ir.Constant(ir.IntType(32), ~_DAZ_FTZ & 0xFFFFFFFF)), slot)
+        _mxcsr_call(builder, "ldmxcsr", slot)
+        return before
+    return types.uint32(), codegen
+
+
+@intrinsic
 def _set_mxcsr(typingctx, value):
     def codegen(context, builder, signature, arguments):
         if X86:
@@ -68,6 +83,22 @@ def flush_denormals():
 
 def restore_fp_state(state):
     _restore_now(state)
+
+
+@njit(cache=True)
+def _keep_now():
+    return _clear_daz_ftz()
+
+
+def keep_denormals():
+    """Denormals kept (IEEE arithmetic) in this thread, as llvmpipe blends half-float targets
+    (lp_state_fs.c:2458-2461); returns the state to restore."""
+    return _keep_now()
+
+
+@overload(keep_denormals)
+def _keep_denormals():
+    return lambda: _clear_daz_ftz()
 
 
 @overload(flush_denormals)

@@ -117,6 +117,89 @@ def test_blending_into_rgba8_and_rgba32f_side_by_side():
     assert emulated == expected
 
 
+def every_float_fragment(v_color: vec4, *, scale: float) -> {"f_r8": vec4, "f_rg8": vec4, "f_rgb8": vec4,
+                                                             "f_rgba16f": vec4, "f_r16f": vec4, "f_rgb16f": vec4,
+                                                             "f_r32f": vec4, "f_tiny": vec4}:
+    hdr = v_color * scale - 1.0
+    return v_color, v_color, v_color, hdr, hdr, hdr, hdr, v_color * 1e-38 - 5e-39
+
+
+FLOAT_FORMATS = [("renderbuffer", 1, "f1"), ("texture", 2, "f1"), ("renderbuffer", 3, "f1"), ("texture", 4, "f2"),
+                 ("renderbuffer", 1, "f2"), ("renderbuffer", 3, "f2"), ("texture", 1, "f4"), ("renderbuffer", 4, "f2")]
+# complementary pairs (one-component shortcuts), the destination-alpha factors a format without alpha rewrites,
+# SRC_ALPHA_SATURATE and the constant colour (GL's enums: moderngl has no names for them)
+SRC_ALPHA_SATURATE, CONSTANT_COLOR, ONE_MINUS_CONSTANT_COLOR = 0x0308, 0x8001, 0x8002
+COMPLEMENTARY = [(moderngl.ONE, moderngl.ZERO), (moderngl.ZERO, moderngl.ONE),
+                 (moderngl.ONE_MINUS_SRC_ALPHA, moderngl.SRC_ALPHA), (moderngl.ONE_MINUS_DST_COLOR, moderngl.DST_COLOR),
+                 (moderngl.DST_ALPHA, moderngl.ONE_MINUS_DST_ALPHA), (SRC_ALPHA_SATURATE, moderngl.ONE),
+                 (CONSTANT_COLOR, ONE_MINUS_CONSTANT_COLOR),
+                 (moderngl.SRC_COLOR, moderngl.ONE_MINUS_SRC_COLOR, moderngl.ONE_MINUS_DST_ALPHA, moderngl.DST_ALPHA)]
+
+
+def _blended_every_float_format(ctx):
+    fbo = ctx.framebuffer(_attachments(ctx, FLOAT_FORMATS))
+    fbo.use()
+    fbo.clear(0.5, 0.25, -3.0, 0.75)
+    prog = program_pair(ctx, python=(vertex, every_float_fragment))
+    prog["scale"].value = 3.0
+    ctx.enable(moderngl.BLEND)
+    pairs = BLENDS + COMPLEMENTARY
+    for k, (factors, equation) in enumerate(zip(pairs * 3, EQUATIONS * 5)):
+        ctx.blend_func, ctx.blend_equation = factors, equation
+        _triangles(ctx, prog, 50 + k, 8)
+    prog["scale"].value = float("inf")      # infinities and NaNs: a real multiply by 0 or 1 shows
+    for k, factors in enumerate(pairs):
+        ctx.blend_func, ctx.blend_equation = factors, EQUATIONS[k % 3]
+        _triangles(ctx, prog, 90 + k, 2)
+    ctx.disable(moderngl.BLEND)
+    ctx.blend_func, ctx.blend_equation = moderngl.DEFAULT_BLENDING, moderngl.FUNC_ADD
+    return [fbo.read(components=c, attachment=i, dtype=d) for i, (_, c, d) in enumerate(FLOAT_FORMATS)]
+
+
+@pytest.mark.gl
+def test_blending_into_every_float_format():
+    """Formats without alpha (the destination alpha taken as one, one component's shortcuts), half floats
+    (float32 with denormals kept, rounded toward zero), as llvmpipe blends them."""
+    emulated, expected = on_both(_blended_every_float_format)
+    for (kind, components, dtype), ours, theirs in zip(FLOAT_FORMATS, emulated, expected):
+        assert ours == theirs, f"{components}-component {dtype!r} {kind}"
+
+
+def position_only(in_pos: vec3) -> {}:
+    return vec4(in_pos, 1.0)
+
+
+def tiny_fragment(*, tiny: vec4) -> {"f_rgba16f": vec4, "f_r16f": vec4, "f_rgba32f": vec4}:
+    return tiny, tiny, tiny       # as given: arithmetic here would flush a denormal to zero
+
+
+def _blended_denormals(ctx):
+    formats = [("renderbuffer", 4, "f2"), ("renderbuffer", 1, "f2"), ("renderbuffer", 4, "f4")]
+    fbo = ctx.framebuffer(_attachments(ctx, formats))
+    fbo.use()
+    fbo.clear(0.0, 0.0, 0.0, 0.0)
+    prog = program_pair(ctx, python=(position_only, tiny_fragment))
+    ctx.enable(moderngl.BLEND)
+    rng = np.random.default_rng(7)
+    for k in range(24):
+        ctx.blend_func = [(moderngl.ONE, moderngl.ONE), (moderngl.ONE, moderngl.ZERO), (moderngl.ZERO, moderngl.ONE),
+                          (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA)][k % 4]
+        prog["tiny"].value = tuple(rng.choice([-1, 1], 4) * rng.uniform(1e-45, 1.1e-38, 4))   # denormals
+        positions = rng.uniform(-1, 1, (9, 3)).astype("f4")
+        ctx.vertex_array(prog, [(ctx.buffer(positions.tobytes()), "3f", "in_pos")]).render()
+    ctx.disable(moderngl.BLEND)
+    ctx.blend_func = moderngl.DEFAULT_BLENDING
+    return [fbo.read(components=c, attachment=i, dtype=d) for i, (_, c, d) in enumerate(formats)]
+
+
+@pytest.mark.gl
+def test_half_floats_blend_with_denormals_kept():
+    """Tiny sums keep their sign into a half's zero: llvmpipe turns DAZ and FTZ off for half-float targets, and
+    leaves them on for float32 ones."""
+    emulated, expected = on_both(_blended_denormals)
+    assert emulated == expected
+
+
 def read_fragment(v_color: vec4, *, scale: float) -> {"f_color": vec4, "f_hdr": vec4, "f_half": vec4,
                                                       "f_pair": vec2}:
     return v_color, v_color * scale - 1.0, v_color * 3.0 - 1.0, v_color.xy * 7.0
