@@ -4,15 +4,17 @@ Each case is a framebuffer of 1 to 4 colour attachments of random formats (rende
 components of f1 f2 f4 u1 u2 u4 i1 i2 i4) and maybe a depth renderbuffer, drawn with a generated fragment shader
 that has one named output per attachment of the attachment's kind (vecN for f*, ivecN for i*, uvecN for u*; N
 1 to 4, mostly the attachment's components), and 1 to 5 draws of triangles, strips and fans (positions as
-`python -m pipeline fuzz` makes them) with random per-vertex colours (in [0, 1], wider, or special: huge,
-negative, infinite, NaN, denormal) and integers (small, any, or the formats' limits), each draw with its own
-random state: blending (2 or 4 factors, 1 or 2 equations; only where every float attachment is RGBA8 or
-RGBA32F, the formats the emulator blends), depth test, function and mask, face culling and winding, a colour
-mask per attachment, fbo.scissor, ctx.polygon_offset, ctx.provoking_vertex, ctx.depth_clamp_range, a viewport,
-a uniform scale of the colours (infinities make NaNs), flat or smooth colours, and maybe an fbo.clear (with a
-random colour, and a viewport= box) under that state before it. Every attachment is read back as
-fbo.read(components=C, attachment=i, dtype=its dtype) and the depth as fbo.read(attachment=-1, dtype='f4'),
-and compared with llvmpipe's byte for byte (f2 and f4 by their bits, any NaN equal to any NaN).
+`python -m pipeline fuzz` makes them), points, lines, line strips and loops, with random per-vertex colours (in
+[0, 1], wider, or special: huge, negative, infinite, NaN, denormal) and integers (small, any, or the formats'
+limits), each draw with its own random state: blending (2 or 4 factors, 1 or 2 equations), depth test, function
+and mask, face culling and winding, a colour mask per attachment, fbo.scissor, ctx.polygon_offset,
+ctx.provoking_vertex, ctx.depth_clamp_range, a viewport, ctx.point_size, ctx.line_width, ctx.wireframe,
+ctx.multisample, a uniform scale of the colours (infinities make NaNs), flat or smooth colours, and maybe an
+fbo.clear (with a random colour, and a viewport= box) under that state before it. Some framebuffers of float
+formats are multisampled (samples 1, 2 or 4: all 4x) and resolved by ctx.copy_framebuffer into 1x ones before
+they are read. Every attachment is read back as fbo.read(components=C, attachment=i, dtype=its dtype) and the
+depth as fbo.read(attachment=-1, dtype='f4'), and compared with llvmpipe's byte for byte (f2 and f4 by their
+bits, any NaN equal to any NaN).
 
 The emulator compiles a fragment loop per layout of attachment formats (seconds each), so by default a
 campaign draws its layouts from a pool of --layouts layouts (seeded by the seed alone); --layouts 0 makes a
@@ -38,7 +40,8 @@ from pathlib import Path
 import numpy as np
 
 from ..api import constants as gl
-from .fuzz import DEPTH_FUNCS, MODES, as_triangle_list, random_vertices
+from .fuzz import DEPTH_FUNCS, as_triangle_list, random_vertices
+from .fuzz import MODES as TRIANGLE_MODES
 
 DTYPES = ("f1", "f2", "f4", "u1", "u2", "u4", "i1", "i2", "i4")
 NUMPY_DTYPES = {"f1": np.uint8, "f2": np.float16, "f4": np.float32, "u1": np.uint8, "u2": np.uint16,
@@ -60,6 +63,10 @@ OFFSET_FACTORS = (0.0, 1.0, -1.0, 2.5, -4.0, 100.0, 1e6)
 OFFSET_UNITS = (0.0, 1.0, -1.0, 3.0, -10.0, 1000.0, 1e7)
 DEPTH_RANGES = (0.0, 1.0, 0.25, 0.5, 0.75, 0.1, 0.9)
 COLUMNS = 16   # a vertex row: x y z w, r g b a, 4 ints, 4 uints (all as float64, which holds them exactly)
+POINTS_AND_LINES = {"points": gl.POINTS, "lines": gl.LINES, "line_strip": gl.LINE_STRIP, "line_loop": gl.LINE_LOOP}
+MODES = {**TRIANGLE_MODES, **POINTS_AND_LINES}
+POINT_SIZES = (1.0, 2.0, 3.0, 4.5, 7.0, 16.0, 0.5)
+LINE_WIDTHS = (1.0, 2.0, 3.0, 4.6, 0.4, 9.0)
 
 
 # ---------------------------------------------------------------- cases
@@ -78,11 +85,6 @@ class Attachment:
     @property
     def label(self):
         return f"{self.components}x{self.dtype}"
-
-    @property
-    def blendable(self):
-        """The float formats the emulator blends: RGBA8 and RGBA32F (integer formats ignore blending)."""
-        return self.kind != "f" or (self.components == 4 and self.dtype in ("f1", "f4"))
 
 
 @dataclass
@@ -109,6 +111,10 @@ class Draw:
     viewport: tuple | None = None        # None: the whole framebuffer
     clear: tuple | None = None           # (r, g, b, a, depth): fbo.clear under the draw's state, before it
     clear_viewport: tuple | None = None  # the clear's viewport=
+    point_size: float = 1.0
+    line_width: float = 1.0
+    wireframe: bool = False
+    multisample: bool = True             # ctx.multisample (acts on a multisampled framebuffer only)
 
 
 DRAW_DEFAULTS = {name: f.default for name, f in Draw.__dataclass_fields__.items() if name != "vertices"}
@@ -121,6 +127,7 @@ class Case:
     depth: bool
     draws: list = field(default_factory=list)
     background: tuple = (0.0, 0.0, 0.0, 0.0, 1.0)   # the first clear: (r, g, b, a, depth)
+    samples: int = 0                                 # of every attachment: 0, or 1, 2, 4 (all 4x on llvmpipe)
 
     @property
     def signature(self):
@@ -128,14 +135,15 @@ class Case:
         return tuple((a.kind, a.output) for a in self.attachments)
 
     @property
-    def blendable(self):
-        return all(a.blendable for a in self.attachments)
+    def multisampled(self):
+        return self.samples != 0
 
     def describe(self):
         formats = ", ".join(f"{a.label} {'texture' if a.texture else 'renderbuffer'}"
                             + (f" (output {a.output})" if a.output != a.components else "")
                             for a in self.attachments)
-        return (f"{self.size[0]}x{self.size[1]}, {formats}{', depth' if self.depth else ''}; {len(self.draws)} "
+        return (f"{self.size[0]}x{self.size[1]}{f' {self.samples} samples' if self.samples else ''}, {formats}"
+                f"{', depth' if self.depth else ''}; {len(self.draws)} "
                 f"draw(s), {sum(len(d.vertices) for d in self.draws)} vertices")
 
     def to_json(self):
@@ -154,12 +162,12 @@ class Case:
                 d["color_mask"] = list(d["color_mask"])
             draws.append(Draw(**d))
         return Case(tuple(data["size"]), [Attachment(**a) for a in data["attachments"]], data["depth"], draws,
-                    tuple(data["background"]))
+                    tuple(data["background"]), data.get("samples", 0))
 
 
 def features(case):
     """The non-default state a case uses, by name (its minimal form says what a difference needs)."""
-    found = set()
+    found = {f"samples={case.samples}"} if case.samples else set()
     for draw in case.draws:
         for name, default in DRAW_DEFAULTS.items():
             if name not in ("indices", "clear_viewport") and getattr(draw, name) != default:
@@ -201,16 +209,13 @@ def _pick(rng, choices):
 
 
 def random_layout(rng):
-    """1 to 4 colour attachments: mostly any format, some cases only of the formats blending is drawn into."""
+    """1 to 4 colour attachments of any format; some layouts of float formats only (which can be multisampled)."""
     count = int(rng.choice([1, 2, 3, 4], p=[0.35, 0.3, 0.2, 0.15]))
-    blendable = rng.random() < 0.4
+    floats_only = rng.random() < 0.4
     attachments = []
     for _ in range(count):
-        if blendable:
-            dtype = _pick(rng, ("f1", "f4") * 4 + DTYPES[3:])
-            components = 4 if dtype[0] == "f" else int(rng.integers(1, 5))
-        else:
-            dtype, components = _pick(rng, DTYPES[:3] if rng.random() < 0.5 else DTYPES[3:]), int(rng.integers(1, 5))
+        dtype = _pick(rng, DTYPES[:3] if floats_only or rng.random() < 0.5 else DTYPES[3:])
+        components = 4 if rng.random() < 0.4 else int(rng.integers(1, 5))
         output = components if rng.random() < 0.6 else int(rng.integers(1, 5))
         attachments.append(Attachment(dtype, components, bool(rng.random() < 0.3), output))
     return attachments
@@ -229,7 +234,8 @@ def random_draw(rng, case):
     for column in range(4):
         rows[:, 8 + column] = _integers(rng, count, True)
         rows[:, 12 + column] = _integers(rng, count, False)
-    draw = Draw(vertices=rows.tolist(), mode=_pick(rng, list(MODES)))
+    draw = Draw(vertices=rows.tolist(), mode=_pick(rng, list(TRIANGLE_MODES) if rng.random() < 0.7 else
+                                                   list(POINTS_AND_LINES)))
     if rng.random() < 0.3:
         draw.indices = rng.integers(0, count, int(rng.integers(3, 30))).tolist()
     if rng.random() < 0.3:
@@ -238,7 +244,7 @@ def random_draw(rng, case):
     if rng.random() < 0.2:
         draw.ioffset = tuple(int(v) for v in _integers(rng, 4, True))
         draw.uoffset = tuple(int(v) for v in _integers(rng, 4, False))
-    if case.blendable and rng.random() < 0.5:
+    if rng.random() < 0.5:
         names = FACTORS + EXTRA_FACTORS if rng.random() < 0.15 else FACTORS
         factors = [_pick(rng, names + ("SRC_ALPHA_SATURATE",)) if k % 2 == 0 else _pick(rng, names)
                    for k in range(2 if rng.random() < 0.6 else 4)]
@@ -264,6 +270,13 @@ def random_draw(rng, case):
     if rng.random() < 0.3:
         draw.viewport = _box(rng, size)
         draw.viewport = draw.viewport[:2] + (max(draw.viewport[2], 1), max(draw.viewport[3], 1))
+    draw.point_size = float(_pick(rng, POINT_SIZES))
+    draw.line_width = float(_pick(rng, LINE_WIDTHS))
+    draw.wireframe = bool(rng.random() < 0.1)
+    # llvmpipe draws points, lines and wireframes into 4x with rules of their own (refused): there, with
+    # GL_MULTISAMPLE off
+    lines = draw.mode in POINTS_AND_LINES or draw.wireframe
+    draw.multisample = not (case.multisampled and lines) and bool(rng.random() < 0.8)
     if rng.random() < 0.3:
         colour = _floats(rng, 4)
         depth = float(rng.random()) if rng.random() < 0.8 else float(_pick(rng, (-1.0, 2.0, 0.0, 1.0, 0.5)))
@@ -280,6 +293,8 @@ def random_case(seed, index, layouts=48):
         (int(rng.integers(8, 41)), int(rng.integers(8, 41)))
     attachments = layout_pool(seed, layouts)[int(rng.integers(layouts))] if layouts else random_layout(rng)
     case = Case(size, attachments, bool(rng.random() < 0.6))
+    if all(a.kind == "f" for a in attachments) and rng.random() < 0.4:    # integer formats have no resolve
+        case.samples = _pick(rng, (4, 4, 1, 2))
     if rng.random() < 0.5:
         case.background = tuple(float(v) for v in _floats(rng, 4)) + (float(rng.random()),)
     case.draws = [random_draw(rng, case) for _ in range(int(rng.integers(1, 6)))]
@@ -385,6 +400,8 @@ def _apply_state(ctx, fbo, case, draw):
     ctx.provoking_vertex = gl.FIRST_VERTEX_CONVENTION if draw.provoking_vertex == "first" else \
         gl.LAST_VERTEX_CONVENTION
     ctx.depth_clamp_range = draw.depth_clamp_range
+    ctx.point_size, ctx.line_width, ctx.wireframe = draw.point_size, draw.line_width, draw.wireframe
+    ctx.multisample = draw.multisample
 
 
 def _set_uniforms(program, signature, draw):
@@ -399,12 +416,9 @@ def _set_uniforms(program, signature, draw):
 
 
 def render_case(ctx, case, program):
-    """Draws the case on either context with `program` (the pair of case.signature); returns the framebuffer."""
-    size = tuple(case.size)
-    colour = [ctx.texture(size, a.components, dtype=a.dtype) if a.texture else
-              ctx.renderbuffer(size, a.components, dtype=a.dtype) for a in case.attachments]
-    depth = ctx.depth_renderbuffer(size) if case.depth else None
-    fbo = ctx.framebuffer(color_attachments=colour, depth_attachment=depth)
+    """Draws the case on either context with `program` (the pair of case.signature); returns the framebuffer, or
+    a multisampled one's resolve."""
+    fbo = _framebuffer(ctx, case, case.samples)
     fbo.use()
     r, g, b, a, z = case.background
     fbo.clear(r, g, b, a, depth=z)
@@ -423,7 +437,22 @@ def render_case(ctx, case, program):
     ctx.polygon_offset = (0.0, 0.0)
     ctx.depth_clamp_range = None
     ctx.provoking_vertex = gl.LAST_VERTEX_CONVENTION
-    return fbo
+    ctx.point_size, ctx.line_width, ctx.wireframe, ctx.multisample = 1.0, 1.0, False, True
+    if not case.samples:
+        return fbo
+    fbo.scissor = None
+    fbo.use()                                   # no scissor for the resolve (a blit obeys it)
+    resolved = _framebuffer(ctx, case, 0)
+    ctx.copy_framebuffer(resolved, fbo)
+    return resolved
+
+
+def _framebuffer(ctx, case, samples):
+    size = tuple(case.size)
+    colour = [ctx.texture(size, a.components, dtype=a.dtype, samples=samples) if a.texture else
+              ctx.renderbuffer(size, a.components, dtype=a.dtype, samples=samples) for a in case.attachments]
+    depth = ctx.depth_renderbuffer(size, samples=samples) if case.depth else None
+    return ctx.framebuffer(color_attachments=colour, depth_attachment=depth)
 
 
 def read_buffers(fbo, case):
@@ -641,6 +670,15 @@ def candidates(case):
     for i, draw in enumerate(case.draws):
         def with_draw(new, i=i):
             return replace(case, draws=case.draws[:i] + [new] + case.draws[i + 1:])
+        if draw.mode in POINTS_AND_LINES:       # fewer vertices, whole lines kept
+            step = 2 if draw.mode == "lines" else 1
+            n = len(draw.vertices) // step
+            for chunk in sorted({n // 2, n // 4, 1} - {0}, reverse=True):
+                for start in range(0, n, chunk):
+                    kept = draw.vertices[:start * step] + draw.vertices[(start + chunk) * step:]
+                    if len(kept) >= step:
+                        yield with_draw(replace(draw, vertices=kept, indices=None))
+            continue
         if draw.mode != "triangles" or draw.indices:
             yield with_draw(as_triangle_list(draw, draw.provoking_vertex == "first"))
             continue
@@ -654,6 +692,8 @@ def candidates(case):
         for name, simpler in DRAW_DEFAULTS.items():
             if name not in ("mode", "indices") and getattr(draw, name) != simpler:
                 yield replace(case, draws=case.draws[:i] + [replace(draw, **{name: simpler})] + case.draws[i + 1:])
+    if case.samples:
+        yield replace(case, samples=0)
     if case.depth:
         yield replace(case, depth=False)
     if tuple(case.background) != (0.0, 0.0, 0.0, 0.0, 1.0):

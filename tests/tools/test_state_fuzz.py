@@ -42,15 +42,21 @@ def test_cases_cover_every_format_and_kind_of_state():
     assert {len(d.blend_equation) for d in draws if d.blend} == {1, 2}
     assert {f for d in draws if d.blend for f in d.blend} >= set(state_fuzz.FACTORS)
     assert {e for d in draws if d.blend for e in d.blend_equation} == set(state_fuzz.EQUATIONS)
-    assert {d.mode for d in draws} == {"triangles", "strip", "fan"}
+    assert {d.mode for d in draws} == set(state_fuzz.MODES)
+    assert {case.samples for case in cases} == {0, 1, 2, 4}
+    assert all(a.kind == "f" for case in cases if case.samples for a in case.attachments)
+    assert {d.multisample for case in cases if case.samples for d in case.draws} == {True, False}
+    assert not any(d.multisample and (d.mode in state_fuzz.POINTS_AND_LINES or d.wireframe)
+                   for case in cases if case.samples for d in case.draws)   # refused: llvmpipe's own rules
+    assert {d.point_size for d in draws} == set(state_fuzz.POINT_SIZES)
+    assert {d.line_width for d in draws} == set(state_fuzz.LINE_WIDTHS)
     assert {d.provoking_vertex for d in draws} == {"first", "last"}
     assert {d.cull_face for d in draws} == {None, *state_fuzz.CULL_FACES}
     used = set().union(*(features(case) for case in cases))
     assert used >= {"blend", "blend_equation", "depth_test", "depth_func", "depth_mask", "cull_face", "front_face",
                     "color_mask", "scissor", "polygon_offset", "provoking_vertex", "depth_clamp_range", "viewport",
-                    "clear", "clear(viewport=)", "scale", "use_flat", "ioffset", "indexed"}
-    for case in cases:        # blending only into the formats the emulator blends
-        assert case.blendable or not any(d.blend for d in case.draws)
+                    "clear", "clear(viewport=)", "scale", "use_flat", "ioffset", "indexed", "point_size",
+                    "line_width", "wireframe", "multisample", "samples=4"}
     colours = np.concatenate([np.asarray(d.vertices)[:, 4:8] for d in draws])
     assert np.isnan(colours).any() and np.isinf(colours).any() and (colours < 0).any() and (colours > 1e30).any()
 
