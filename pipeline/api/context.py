@@ -193,7 +193,9 @@ class Context(StrictAttributes):
 
     @wireframe.setter
     def wireframe(self, value):
-        self._wireframe = bool(value)
+        if value is not True and value is not False:       # moderngl's test, and its message
+            raise Error(f"invalid value for wireframe: {value!r} (True or False)")
+        self._wireframe = value
 
     @property
     def point_size(self):

@@ -205,7 +205,7 @@ CONTEXT = {
     **{name: ABSENT for name in ("max_texture_units", "max_label_length",
                                  "max_debug_message_length", "max_debug_group_stack_depth", "max_anisotropy",
                                  "default_texture_unit", "screen")},
-    "wireframe": Drawn(SCENES + "wireframe.py"),
+    "wireframe": Drawn(SCENES + "wireframe.py", refused=(Refused(setting("wireframe", 1), "wireframe"),)),
     "front_face": Drawn(SCENES + "culling.py", refused=(Refused(setting("front_face", "up"), "front_face"),)),
     "cull_face": Drawn(SCENES + "culling.py", refused=(Refused(setting("cull_face", "sideways"), "cull_face"),)),
     # GL_PATCH_VERTICES acts on PATCHES draws only, which need tessellation shaders (refused by ctx.program)
