@@ -28,9 +28,10 @@ from .shading.textures import (texelFetch, texelFetchOffset, texture, textureGra
 from .shading.types import (SAMPLER_TYPES, array, bvec2, bvec3, bvec4, float32, ivec2, ivec3, ivec4, mat2, mat3, mat4, struct, uint,
                             uvec2, uvec3, uvec4, vec2, vec3, vec4)
 
-(sampler2D, isampler2D, usampler2D, samplerCube, sampler2DArray, sampler3D, sampler2DShadow) = (
-    SAMPLER_TYPES[name] for name in ("sampler2D", "isampler2D", "usampler2D", "samplerCube", "sampler2DArray",
-                                     "sampler3D", "sampler2DShadow"))
+(sampler2D, isampler2D, usampler2D, samplerCube, sampler2DArray, sampler3D, sampler2DShadow, sampler2DMS, isampler2DMS,
+ usampler2DMS) = (SAMPLER_TYPES[name] for name in ("sampler2D", "isampler2D", "usampler2D", "samplerCube",
+                                                   "sampler2DArray", "sampler3D", "sampler2DShadow", "sampler2DMS",
+                                                   "isampler2DMS", "usampler2DMS"))
 
 __all__ = [
     # types
@@ -55,7 +56,7 @@ __all__ = [
     "dFdx", "dFdy", "fwidth",
     # samplers and texture lookup
     "sampler2D", "isampler2D", "usampler2D", "samplerCube", "sampler2DArray", "sampler3D", "sampler2DShadow",
-    "textureSize", "texelFetch", "texelFetchOffset", "texture", "textureOffset", "textureLod", "textureLodOffset",
+    "sampler2DMS", "isampler2DMS", "usampler2DMS", "textureSize", "texelFetch", "texelFetchOffset", "texture", "textureOffset", "textureLod", "textureLodOffset",
     "textureProj", "textureProjOffset", "textureProjLod", "textureProjLodOffset", "textureGrad", "textureGradOffset",
     "textureProjGrad", "textureProjGradOffset",
     # interpolation qualifiers and discard

@@ -163,9 +163,6 @@ class Program(StrictAttributes):
                 raise Error(f"render: uniform {variable.name!r} reads the texture on unit {unit}, which the "
                             "framebuffer being drawn has as an attachment: a feedback loop, whose result GL "
                             "leaves undefined (GL 3.3 section 4.4.3)")
-            if getattr(self.ctx._textures.get(unit), "samples", 0):
-                raise Error(f"render: uniform {variable.name!r} reads the multisampled texture on unit {unit}: GLSL "
-                            "reads one only through a sampler2DMS, which the emulator does not support yet")
             view, state = self._bindings.view(self.ctx, unit, variable.type, variable.name)
             _refuse_what_is_not_emulated(variable.name, unit, state, view, stage, builtins)
             stages[stage][i] = view

@@ -10,10 +10,11 @@ A signature is a tuple of parameter patterns and a result pattern:
   "V"  vec2, vec3 or vec4, the same wherever V appears ("outer": the square matrix of V's size)
   "IV", "UV"  an ivec or a uvec of 2 to 4 components, the same wherever it appears
   "B"  bvec2, bvec3 or bvec4, the same wherever B appears
-  "S2"  gsampler2D: sampler2D, isampler2D or usampler2D; "SC" samplerCube, "SA" sampler2DArray, "S3"
-        sampler3D, "SS" sampler2DShadow; "v2", "v4", "iv2", "iv3" those vectors
+  "S2"  gsampler2D: sampler2D, isampler2D or usampler2D; "SM" gsampler2DMS: sampler2DMS, isampler2DMS or
+        usampler2DMS; "SC" samplerCube, "SA" sampler2DArray, "S3" sampler3D, "SS" sampler2DShadow; "v2", "v4",
+        "iv2", "iv3" those vectors
 A result may also be "BV" (the bvec of the call's vector size), "IT", "UT", "TI", "TU" (int, uint and float
-types of the size of T, I or U: floatBitsToInt(vec3) is an ivec3) and "G4" (what the sampler S2 gives: gvec4). An int or uint argument (scalar or vector)
+types of the size of T, I or U: floatBitsToInt(vec3) is an ivec3) and "G4" (what the sampler S2 or SM gives: gvec4). An int or uint argument (scalar or vector)
 where a float type is expected is converted (GLSL 3.30 sections 4.1.10 and 6.1), when no signature takes it
 as it is; an int literal where a uint is expected is a uint (GLSL writes 7u).
 """
@@ -60,13 +61,15 @@ _GENERIC = {"T": FLOAT_TYPES, "I": ("int", "ivec2", "ivec3", "ivec4"), "U": ("ui
             "M": MATRIX_TYPES, "V": ("vec2", "vec3", "vec4"), "IV": ("ivec2", "ivec3", "ivec4"),
             "UV": ("uvec2", "uvec3", "uvec4"), "B": ("bvec2", "bvec3", "bvec4"),
             "S2": tuple(name for name, sampler in SAMPLERS.items() if sampler.target == "2D"),
+            "SM": tuple(name for name, sampler in SAMPLERS.items() if sampler.target == "ms"),
             **{pattern: (name,) for pattern, name in _ONE_SAMPLER.items()}}
 VECTOR_TYPES = _GENERIC["V"]
 BOOL_VECTOR_TYPES = _GENERIC["B"]
 
 
 def _spelled(pattern):
-    return _FIXED.get(pattern) or _ONE_SAMPLER.get(pattern) or {"S2": "gsampler2D"}.get(pattern, pattern)
+    return _FIXED.get(pattern) or _ONE_SAMPLER.get(pattern) or {"S2": "gsampler2D", "SM": "gsampler2DMS"}.get(pattern,
+                                                                                                          pattern)
 
 
 def _accepts(pattern, argument):
@@ -88,8 +91,9 @@ def _bind(parameters, arguments, literals, allow_conversion):
             return None
         if pattern not in _FIXED and generic.setdefault(pattern, argument) != argument:
             return None
-    if "S2" in generic:
-        generic["G4"] = SAMPLERS[generic["S2"]].result
+    for sampler in ("S2", "SM"):
+        if sampler in generic:
+            generic["G4"] = SAMPLERS[generic[sampler]].result
     sizes = {vector_size(t) for p, t in generic.items() if p in ("V", "IV", "UV", "B")}
     if len(sizes) > 1:
         return None                                   # mix(vec3, vec3, bvec2)
@@ -185,8 +189,9 @@ BUILTINS = {
     **_declare(_T1, "dFdx", "dFdy", "fwidth"),
     # texture lookup (8.7)
     **_declare(((("S2", "i"), "iv2"), (("SC", "i"), "iv2"), (("SS", "i"), "iv2"), (("SA", "i"), "iv3"),
-                (("S3", "i"), "iv3")), "textureSize"),
-    **_declare(((("S2", "iv2", "i"), "G4"), (("SA", "iv3", "i"), "v4"), (("S3", "iv3", "i"), "v4")), "texelFetch"),
+                (("S3", "i"), "iv3"), (("SM",), "iv2")), "textureSize"),
+    **_declare(((("S2", "iv2", "i"), "G4"), (("SA", "iv3", "i"), "v4"), (("S3", "iv3", "i"), "v4"),
+                (("SM", "iv2", "i"), "G4")), "texelFetch"),       # a multisampled texture's: pixel, sample
     **_declare(((("S2", "iv2", "i", "iv2"), "G4"), (("SA", "iv3", "i", "iv2"), "v4"), (("S3", "iv3", "i", "iv3"), "v4")),
                "texelFetchOffset"),
     **_declare(_with_bias(*_LOOKUPS, _CUBE), "texture"),

@@ -62,6 +62,9 @@ class SamplerState:
 def reading_sampler(texture, compare):
     """The sampler type that reads a texture with the comparison `compare` in effect, or None (an integer cube,
     array or 3D texture, which the emulator has no sampler type for)."""
+    if getattr(texture, "samples", 0):
+        return {texel_formats.INT: "isampler2DMS", texel_formats.UINT: "usampler2DMS"}.get(texture._format.kind,
+                                                                                         "sampler2DMS")
     if texture._format.kind == texel_formats.DEPTH24:
         return "sampler2D" if compare == ts.NO_COMPARE else "sampler2DShadow"
     if texture._target == ts.TEXTURE_2D:
@@ -80,6 +83,8 @@ def _mipmap_extent(texture):
 def _complete(texture, state):
     """GL 3.3 section 3.8.14: an integer texture filters with NEAREST only; a mipmap filter needs every level
     from the base to the last (levels = 1 + floor(log2(largest side)), as far as the max level allows)."""
+    if getattr(texture, "samples", 0):
+        return True                                    # read by texelFetch only: no filter, no levels
     if texture._format.kind in (texel_formats.INT, texel_formats.UINT) and \
             (state.filter[1] != constants.NEAREST or state.filter[0] not in (constants.NEAREST,
                                                                              constants.NEAREST_MIPMAP_NEAREST)):
@@ -108,6 +113,15 @@ class _Fallback:
         self._levels = [level if self._target == ts.TEXTURE_2D else np.repeat(level[None], images, axis=0)]
         self.size, self.components, self.swizzle = (1, 1), 4, "RGBA"
         self._base_level, self._gl_max_level = 0, 1000
+
+
+class _SamplesAsLayers:
+    """A multisampled texture as the view reads it: one level whose layers are its samples."""
+
+    def __init__(self, texture):
+        self._format, self.components, self.swizzle = texture._format, texture.components, texture.swizzle
+        self._target, self._base_level, self._gl_max_level = ts.TEXTURE_2D_MULTISAMPLE, 0, 0
+        self._levels = [np.ascontiguousarray(np.moveaxis(texture._levels[0], 2, 0))]
 
 
 def _border(texel_format, border):
@@ -204,6 +218,9 @@ class UnitBindings:
                 read_by = f"a {reader}" if reader else "no sampler type the emulator has"
                 raise Error(f"uniform {uniform_name!r} is a {sampler_type}, but the texture on unit {unit} "
                             f"({_describe(texture, given)}) is read by {read_by}")
+        if texture is None and SAMPLERS[sampler_type].target == "ms":
+            raise Error(f"uniform {uniform_name!r} is a {sampler_type}, but unit {unit} has no texture: Mesa then "
+                        "reads a fallback texture, which the emulator does not do for multisampled samplers")
         complete = texture is not None and _complete(texture, given)
         # an incomplete texture without a sampler object: the fallback texture object's own state
         state = given if complete or sampler is not None else SamplerState(None, None, _FALLBACK_FILTER)
@@ -217,6 +234,8 @@ class UnitBindings:
                             f"{'incomplete (GL 3.3 section 3.8.14)' if texture is not None else 'missing'}: Mesa "
                             "then compares with a fallback texture, which the emulator does not do")
             source = texture if complete else _Fallback(sampler_type)
+            if getattr(source, "samples", 0):
+                source = _SamplesAsLayers(source)
             if not complete and texel_dtype(sampler_type) != np.float32 and (
                     ts.CLAMP_TO_BORDER in state.wrap or state.filter != _FALLBACK_FILTER):
                 raise Error(f"uniform {uniform_name!r}: the texture on unit {unit} is incomplete (GL 3.3 section "
@@ -230,7 +249,9 @@ class UnitBindings:
 
 def _describe(texture, state):
     kind = {ts.TEXTURE_CUBE: "cube map", ts.TEXTURE_2D_ARRAY: "2D array", ts.TEXTURE_3D: "3D texture"}.get(
-        texture._target, "2D texture")
+        texture._target, "multisampled 2D texture" if getattr(texture, "samples", 0) else "2D texture")
+    if getattr(texture, "samples", 0) and texture._format.kind == texel_formats.DEPTH24:
+        return "a multisampled depth texture"
     if texture._format.kind == texel_formats.DEPTH24:
         return "a depth texture " + ("with a compare_func" if state.compare != ts.NO_COMPARE else
                                      "without a compare_func")

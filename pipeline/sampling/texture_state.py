@@ -19,9 +19,11 @@ CubeView = namedtuple("CubeView", TextureView._fields)
 ArrayView = namedtuple("ArrayView", TextureView._fields)
 VolumeView = namedtuple("VolumeView", TextureView._fields)
 ShadowView = namedtuple("ShadowView", TextureView._fields)
-VIEWS = {"2D": TextureView, "cube": CubeView, "array": ArrayView, "3D": VolumeView, "shadow": ShadowView}
+MultisampleView = namedtuple("MultisampleView", TextureView._fields)    # the samples as the layers of one level
+VIEWS = {"2D": TextureView, "cube": CubeView, "array": ArrayView, "3D": VolumeView, "shadow": ShadowView,
+         "ms": MultisampleView}
 # the int fields
-(TARGET,          # TEXTURE_2D, TEXTURE_CUBE, TEXTURE_2D_ARRAY or TEXTURE_3D
+(TARGET,          # TEXTURE_2D, TEXTURE_CUBE, TEXTURE_2D_ARRAY, TEXTURE_3D or TEXTURE_2D_MULTISAMPLE
  FORMAT,          # texel_formats.UNORM8, FLOAT, INT, UINT or DEPTH24
  LEVELS,          # levels held in the texels
  BASE_LEVEL,      # the levels a lookup may choose, base to last (GL_TEXTURE_BASE_LEVEL, clamped max level)
@@ -51,7 +53,7 @@ NEAREST, LINEAR = 0, 1
 MIP_NONE, MIP_NEAREST, MIP_LINEAR = 0, 1, 2
 REPEAT, CLAMP_TO_EDGE, CLAMP_TO_BORDER, MIRRORED_REPEAT = range(4)
 ZERO, ONE = 4, 5                     # swizzle sources beside the texel's channels
-TEXTURE_2D, TEXTURE_CUBE, TEXTURE_2D_ARRAY, TEXTURE_3D = range(4)
+TEXTURE_2D, TEXTURE_CUBE, TEXTURE_2D_ARRAY, TEXTURE_3D, TEXTURE_2D_MULTISAMPLE = range(5)
 # GL's comparison functions in the order of their enums (GL_NEVER + k); NO_COMPARE: the texture is read as
 # it is (GL_TEXTURE_COMPARE_MODE GL_NONE)
 NO_COMPARE, NEVER, LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL, ALWAYS = range(9)

@@ -165,10 +165,20 @@ def _size3(sampler, lod):
     return ivec3(width, height, depth)
 
 
-textureSize = _by_target("textureSize", "The size of level lod (from the base level) of the sampler's texture; an "
-                         "array's layers, a 3D texture's depth third.",
-                         {"2D": _size2, "2D integer": _size2, "cube": _size2, "shadow": _size2, "array": _size3,
-                          "3D": _size3})
+_texture_size = _by_target("_texture_size", "textureSize with its level given.",
+                           {"2D": _size2, "2D integer": _size2, "cube": _size2, "shadow": _size2, "array": _size3,
+                            "3D": _size3, "ms": _size2})
+
+
+def textureSize(sampler, lod=0):
+    """The size of level lod (from the base level) of the sampler's texture; an array's layers, a 3D texture's
+    depth third. A multisampled texture's has no lod."""
+    return _texture_size(sampler, lod)
+
+
+@overload(textureSize)
+def _textureSize(sampler, lod=0):
+    return lambda sampler, lod=0: _texture_size(sampler, lod)
 
 
 def _stored(view, value):
@@ -204,6 +214,12 @@ def _fetch_layer(sampler, p, lod, offset):
     return _fetch(sampler, int_wrap(p.x + offset_x), int_wrap(p.y + offset_y), p.z, lod)
 
 
+def _fetch_sample(sampler, p, lod, offset):
+    """Sample `lod` of pixel p of a multisampled texture (its samples are the view's layers): zeros outside
+    the texture or its samples (measured, notes/llvmpipe-msaa.md section 8)."""
+    return _fetch(sampler, p.x, p.y, lod, 0)
+
+
 def _fetch3(sampler, p, lod, offset):
     offset_x, offset_y, offset_z = offset_of(offset)
     return _fetch(sampler, int_wrap(p.x + offset_x), int_wrap(p.y + offset_y), int_wrap(p.z + offset_z), lod)
@@ -212,11 +228,12 @@ def _fetch3(sampler, p, lod, offset):
 texelFetchOffset = _by_target("texelFetchOffset", "Texel p + offset of level lod, unfiltered; zeros outside the "
                               "level (llvmpipe's bounds check), and outside an array's layers (which take no "
                               "offset).", {"2D": _fetch2, "2D integer": _fetch2, "array": _fetch_layer,
-                                           "3D": _fetch3})
+                                           "3D": _fetch3, "ms": _fetch_sample})
 
 
 def texelFetch(sampler, p, lod):
-    """Texel p of level lod, unfiltered; zeros outside the level, and outside an array's layers."""
+    """Texel p of level lod, unfiltered; zeros outside the level, and outside an array's layers. Of a
+    sampler2DMS: sample `lod` of pixel p."""
     return texelFetchOffset(sampler, p, lod, 0)
 
 

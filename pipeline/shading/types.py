@@ -557,12 +557,15 @@ class _Sampler:
 
 SamplerType = namedtuple("SamplerType", "result coordinate size target")
 SamplerType.__doc__ = """What texture() returns, the components of its coordinate and of textureSize's result,
-and the target (sampling.texture_state.VIEWS: 2D, cube, array, 3D, shadow)."""
+and the target (sampling.texture_state.VIEWS: 2D, cube, array, 3D, shadow, ms)."""
 SAMPLERS = {"sampler2D": SamplerType("vec4", 2, 2, "2D"), "isampler2D": SamplerType("ivec4", 2, 2, "2D"),
             "usampler2D": SamplerType("uvec4", 2, 2, "2D"), "samplerCube": SamplerType("vec4", 3, 2, "cube"),
             "sampler2DArray": SamplerType("vec4", 3, 3, "array"), "sampler3D": SamplerType("vec4", 3, 3, "3D"),
             # the coordinate's third component is the depth reference
-            "sampler2DShadow": SamplerType("float", 3, 2, "shadow")}
+            "sampler2DShadow": SamplerType("float", 3, 2, "shadow"),
+            # a multisampled texture's samples, read by texelFetch(sampler, pixel, sample) only
+            "sampler2DMS": SamplerType("vec4", 2, 2, "ms"), "isampler2DMS": SamplerType("ivec4", 2, 2, "ms"),
+            "usampler2DMS": SamplerType("uvec4", 2, 2, "ms")}
 SAMPLER_TYPES = {name: type(name, (_Sampler,), {"glsl_name": name, "__doc__": f"GLSL's {name}."})
                  for name in SAMPLERS}
 

@@ -219,3 +219,59 @@ def test_the_debug_loop_draws_every_sample_as_llvmpipe():
         expected = _draw(ctx, **case)
     for name, ours, theirs in zip(NAMES, emulated, expected):
         assert (ours.view(np.uint8) == theirs.view(np.uint8)).all(), name
+
+
+def quad_vertex(in_pos: vec2) -> {}:
+    return vec4(in_pos, 0.0, 1.0)
+
+
+def fetch_samples(gl_FragCoord: vec4, *, colour: sampler2DMS, signed: isampler2DMS, depth: sampler2DMS,
+                  sample_index: int) -> {"f_colour": vec4, "f_signed": ivec4, "f_depth": vec4}:
+    """One sample of every pixel (and of some outside the texture: the target is larger) and textureSize."""
+    p = ivec2(gl_FragCoord.xy) - ivec2(1, 2)
+    size = textureSize(colour) + textureSize(signed) * 10 + textureSize(depth) * 100
+    return (texelFetch(colour, p, sample_index), texelFetch(signed, p, sample_index),
+            vec4(texelFetch(depth, p, sample_index).x, float(size.x), float(size.y), 0.0))
+
+
+def _fetched(ctx):
+    """4x textures drawn into, then every sample read by texelFetch of a (i)sampler2DMS, indices 0 to 3 and
+    beyond (zeros, as outside the texture)."""
+    rng = np.random.default_rng(11)
+    colour, signed = ctx.texture(SIZE, 4, samples=4), ctx.texture(SIZE, 4, samples=4, dtype="i4")
+    depth = ctx.depth_texture(SIZE, samples=4)
+    fbo = ctx.framebuffer([colour, signed], depth)
+    fbo.use()
+    fbo.clear(0.25, 0.5, 0.75, 1.0, depth=0.75)
+    ctx.enable(moderngl.DEPTH_TEST)
+    positions, colours = _triangles("random", rng, 30)
+    rows = np.concatenate([positions, colours, np.zeros((len(positions), 1))], axis=1).astype("f4")
+    prog = program_pair(ctx, python=(vertex, integer_output))
+    ctx.vertex_array(prog, [(ctx.buffer(rows.tobytes()), "4f 4f 1f", "in_pos", "in_color", "in_id")]).render()
+    ctx.disable(moderngl.DEPTH_TEST)
+    targets = [ctx.texture((W + 3, H + 4), 4, dtype=d) for d in ("f4", "i4", "f4")]
+    out = ctx.framebuffer(targets)
+    out.use()
+    reader = program_pair(ctx, python=(quad_vertex, fetch_samples))
+    for unit, (name, texture) in enumerate((("colour", colour), ("signed", signed), ("depth", depth))):
+        texture.use(unit)
+        reader[name] = unit
+    quad = ctx.vertex_array(reader, [(ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], "f4").tobytes()), "2f", "in_pos")])
+    found = []
+    for s in (0, 1, 2, 3, 4, -1):
+        reader["sample_index"] = s
+        quad.render()
+        found += [t.read() for t in targets]
+    return found
+
+
+def integer_output(v_color: vec4, v_id: float) -> {"f_color": vec4, "f_signed": ivec4}:
+    return v_color, ivec4(int(v_color.x * 3e5) - 100000, int(v_color.y * 200.0), -7, int(v_id))
+
+
+@pytest.mark.gl
+def test_texel_fetch_of_a_sampler2DMS_reads_every_sample_as_llvmpipe():
+    emulated, expected = on_both(_fetched)
+    assert len(emulated) == len(expected) == 18
+    for k, (ours, theirs) in enumerate(zip(emulated, expected)):
+        assert ours == theirs, f"sample index {(0, 1, 2, 3, 4, -1)[k // 3]}, output {k % 3}"

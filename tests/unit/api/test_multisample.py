@@ -77,7 +77,7 @@ def sampling(v_uv: vec2, *, image: sampler2D) -> vec4:
 
 def test_what_llvmpipe_draws_by_other_rules_into_4x_is_refused():
     """Points and lines with GL_MULTISAMPLE on (rectangular lines, shifted planes: not emulated), and a 4x
-    texture read through a sampler2D (GLSL reads one through a sampler2DMS only)."""
+    texture read through a sampler2D (GLSL reads one through a sampler2DMS, by texelFetch)."""
     ctx = pipeline.create_context()
     fbo = ctx.simple_framebuffer(SIZE, samples=4)
     fbo.use()
@@ -88,7 +88,8 @@ def test_what_llvmpipe_draws_by_other_rules_into_4x_is_refused():
             vao.render(mode)
     ctx.multisample = False
     ctx.texture(SIZE, 4, samples=4).use(0)
-    with pytest.raises(pipeline.Error, match="multisampled texture on unit 0"):
+    with pytest.raises(pipeline.Error, match="a sampler2D, but the texture on unit 0 .a multisampled 2D texture of "
+                                             "dtype 'f1'. is read by a sampler2DMS"):
         vao.render()
 
 
