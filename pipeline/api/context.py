@@ -540,13 +540,13 @@ class Context(StrictAttributes):
         program = vao.program
         _check_outputs(program, layout, state)
         try:
-            plan = vao._plan(mode, vertices, first, instances, state.first_provoking)
-            arguments = (program._kernels_for(layout, primitive, *state.kernel_key()), plan, program._draw_uniforms(),
-                         colors, fbo.size, depth, state)
-            if self.stage_times is None:
-                draw_triangles(*arguments)
-            else:
-                draw_triangles_timed(*arguments, self.stage_times)
+            plans = vao._plans(mode, vertices, first, instances, state.first_provoking)
+            kernels, uniforms = program._kernels_for(layout, primitive, *state.kernel_key()), program._draw_uniforms()
+            for plan in plans:
+                if self.stage_times is None:
+                    draw_triangles(kernels, plan, uniforms, colors, fbo.size, depth, state)
+                else:
+                    draw_triangles_timed(kernels, plan, uniforms, colors, fbo.size, depth, state, self.stage_times)
         except DrawError as error:
             raise Error(f"render: {error}") from None
         finally:

@@ -102,15 +102,22 @@ class VertexArray(StrictAttributes):
     def instances(self, value):
         self._instances = int(value)
 
-    def _plan(self, mode, vertices, first, instances, first_provoking):
-        """The draw's plan (draw.DrawPlan), kept while the buffers and the arguments stay the same."""
+    def _plans(self, mode, vertices, first, instances, first_provoking):
+        """The draw's plans (draw.DrawPlan), kept while the buffers and the arguments stay the same: one, or with
+        primitive-restart indices one per run between them (drawn in turn, as Mesa draws them)."""
         key = (mode, vertices, first, instances, first_provoking, tuple((b.version, b.size) for b in self._buffers))
         if self._cached_plan is None or self._cached_plan[0] != key:
             index_data = self.index_buffer.data if self.index_buffer is not None else None
             sequence = vertex_sequence(index_data, self.index_element_size, first, vertices)
-            plan = DrawPlan(self.program._linked, self._bindings, sequence, mode, instances,
-                            index_data is not None, self.index_element_size, first_provoking, first)
-            self._cached_plan = (key, plan)
+            ranges = [(0, len(sequence))] if index_data is None else \
+                primitive_assembly.restarted_ranges(sequence, self.index_element_size)
+            if len(ranges) > 1 and instances > 1:   # Mesa runs the restarted runs inside each instance
+                raise Error(f"render: primitive restart (index {primitive_assembly.RESTART_INDEX:#x}) in a draw of "
+                            f"{instances} instances is not supported by the emulator (one instance is)")
+            plans = [DrawPlan(self.program._linked, self._bindings, sequence[start:end], mode, instances,
+                              index_data is not None, self.index_element_size, first_provoking, first + start)
+                     for start, end in ranges]
+            self._cached_plan = (key, plans)
         return self._cached_plan[1]
 
     def render(self, mode=None, vertices=-1, first=0, instances=-1):
@@ -127,8 +134,7 @@ class VertexArray(StrictAttributes):
             if name.endswith("ADJACENCY"):
                 raise Error(f"render: {name} needs a geometry shader, which the emulator does not have (GL: "
                             "GL_INVALID_OPERATION without one)")
-            raise Error(f"render: {name} is not drawn by the emulator yet (POINTS, TRIANGLES, TRIANGLE_STRIP and "
-                        "TRIANGLE_FAN are)")
+            raise Error(f"render: {name} is not drawn by the emulator")
         if first < 0:
             raise Error(f"render: first must not be negative ({first})")
         self.ctx._draw(self, mode, vertices, first, instances)

@@ -11,6 +11,20 @@ from ..api.constants import LINE_LOOP, LINE_STRIP, LINES, POINTS, TRIANGLE_FAN, 
 TRIANGLE_MODES = (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)
 LINE_MODES = (LINES, LINE_STRIP, LINE_LOOP)
 DRAWN_MODES = (POINTS,) + LINE_MODES + TRIANGLE_MODES
+# moderngl enables GL_PRIMITIVE_RESTART with index 0xFFFFFFFF (moderngl.cpp, context creation); Mesa restarts on
+# it in draws of 4-byte indices only (main/varray.h _mesa_primitive_restart_index: a 1- or 2-byte index never
+# equals it)
+RESTART_INDEX, RESTART_INDEX_SIZE = 0xFFFFFFFF, 4
+
+
+def restarted_ranges(sequence, element_size):
+    """The [start, end) runs of an indexed draw's sequence between primitive-restart indices: each is drawn as a
+    draw of its own (draw_pt.c draw_pt_arrays_restart), empty ones dropped."""
+    if element_size != RESTART_INDEX_SIZE:
+        return [(0, len(sequence))]
+    cuts = np.flatnonzero(sequence == RESTART_INDEX)
+    starts, ends = np.concatenate([[0], cuts + 1]), np.concatenate([cuts, [len(sequence)]])
+    return [(int(a), int(b)) for a, b in zip(starts, ends) if b > a]
 
 
 def primitive_of(mode: int) -> int:

@@ -59,6 +59,25 @@ def test_index_outside_vertex_buffer(ctx, prog):
         vao.render(vertices=3, first=1)
 
 
+def test_primitive_restart_applies_to_four_byte_indices_in_single_instance_draws(ctx, prog):
+    """0xFFFFFFFF restarts (tests/scenes/primitive_restart.py); a 2-byte 0xFFFF is an index like another, here
+    past the buffer, and an entry after a restart is still named by its place in the buffer."""
+    fbo = ctx.simple_framebuffer((4, 4))
+    fbo.use()
+    vertices = [(triangle_buffer(ctx), "3f 3f", "in_pos", "in_color")]
+    restarted = ctx.vertex_array(prog, vertices, index_buffer=ctx.buffer(np.array([0, 1, 2, 0xFFFFFFFF, 2, 1, 5],
+                                                                                  "u4")))
+    with pytest.raises(pipeline.Error, match="index buffer entry 6 is 5"):
+        restarted.render()
+    restarted.render(vertices=6)
+    with pytest.raises(pipeline.Error, match="primitive restart .* 2 instances"):
+        restarted.render(vertices=6, instances=2)
+    short = ctx.vertex_array(prog, vertices, index_buffer=ctx.buffer(np.array([0, 1, 0xFFFF], "u2")),
+                             index_element_size=2)
+    with pytest.raises(pipeline.Error, match="index buffer entry 2 is 65535"):
+        short.render()
+
+
 def test_too_many_vertices(ctx, prog):
     vao = ctx.vertex_array(prog, [(triangle_buffer(ctx), "3f 3f", "in_pos", "in_color")])
     ctx.simple_framebuffer((4, 4)).use()
