@@ -53,7 +53,7 @@ from pipeline.geometry.viewport import window_of_shaded_vertex
 from pipeline.fragment.pixel_formats import to_z24, pack_unorm8
 from pipeline.fragment.depth_test import passes
 from pipeline.fragment.output_merge import merge
-from pipeline.fragment.blending import blended
+from pipeline.fragment.blending import blended, program_of, run_program, RGBA8_PROGRAM
 from pipeline.fragment.render_targets import write_unorm8, write_float, write_half, write_saturated, write_bits
 from pipeline.compiler.kernel_module import registered_shaders, registered_structs
 """

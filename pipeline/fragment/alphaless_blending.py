@@ -14,8 +14,8 @@ from numba.extending import register_jitable
 
 from ..api import constants as gl
 from ..shading.llvmpipe_math import fused_multiply_add
-from . import blending
-from .blending import BLEND_COLOR, RGB_DESTINATION, RGB_EQUATION, RGB_SOURCE
+from .blending import (ALPHALESS_PROGRAM, DESTINATION_FACTOR, RGB_DESTINATION, RGB_EQUATION, RGB_SOURCE,
+                       SOURCE_FACTOR, channel_byte, factor_byte, program_of, run_program)
 from .float_blending import blended_with, factor_value, factors_of
 
 # Gallium's PIPE_BLENDFACTOR_* of GL's factors (p_defines.h): the ONE_MINUS_ forms are the others | 0x10
@@ -34,6 +34,13 @@ def _gallium(code):
         if _GL_CODES[i] == code:
             return _GALLIUM_CODES[i]
     return 0
+
+
+def alphaless_state(source, destination, equation):
+    """The RGB (source factor, destination factor, equation) as llvmpipe rewrites them for a UNORM8 format without
+    alpha (blending.py compiles them into its second 8-bit program)."""
+    source, destination = factors_of(equation, source, destination)
+    return _for_alpha_one(source, True), _for_alpha_one(destination, True), equation
 
 
 @register_jitable
@@ -61,18 +68,19 @@ def unorm8_channel(channel, source, stored, n_channels, state):
     """The blended byte of one channel: `source` the fragment's packed bytes (alpha too), `stored` the stored
     ones (packed, alpha 255)."""
     equation, source_factor, destination_factor = _factors(state, True)
-    color = np.uint32(state[BLEND_COLOR])
     low, high = _gallium(source_factor), _gallium(destination_factor)
+    program = program_of(state, ALPHALESS_PROGRAM)
     if n_channels == 1 and equation == gl.FUNC_ADD and high == low ^ 0x10:   # lp_build_lerp on bytes
-        s, d = blending.channel_byte(source, 0), blending.channel_byte(stored, 0)
-        if low < high:
-            weight, v0, v1 = blending.factor_byte(source_factor, 0, source, stored, color), d, s
-        else:
-            weight, v0, v1 = blending.factor_byte(destination_factor, 0, source, stored, color), s, d
+        s, d = channel_byte(source, 0), channel_byte(stored, 0)
+        color = program[0]
+        s_alpha, d_alpha = channel_byte(source, 3), channel_byte(stored, 3)
+        weight = factor_byte(program[1], SOURCE_FACTOR if low < high else DESTINATION_FACTOR, s, s_alpha, d,
+                             d_alpha, channel_byte(color, 0), channel_byte(color, 3), min(s_alpha, 255 - d_alpha))
+        v0, v1 = (d, s) if low < high else (s, d)
         weight += weight >> 7                                      # [0, 255] -> [0, 256] (lp_bld_arit.c:1331)
         step = ((weight * ((v1 - v0) << 7) + 0x4000) >> 15) & 0xFF    # pmulhrsw (lp_bld_arit.c:1341-1346)
         return (v0 + step) & 0xFF
-    return blending.blended_byte(channel, source, stored, color, source_factor, destination_factor, equation)
+    return channel_byte(run_program(stored, source, program), channel)
 
 
 @register_jitable

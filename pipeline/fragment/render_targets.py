@@ -77,7 +77,7 @@ class RenderTarget:
         """The loop's statement writing `colour` (a vec4, ivec4 or uvec4 expression) at (y, x)."""
         if self.packed:
             return (f"old = {target}[{y}, {x}]; {target}[{y}, {x}] = merge(old, blended(old, pack_unorm8({colour}), "
-                    f"blending, blend_state), {mask})")
+                    f"blending, rgba8_blend), {mask})")
         if self.dtype == "f1":
             return f"write_unorm8({target}, {y}, {x}, {colour}, {mask}, blending, blend_state)"
         if self.dtype == "f4":

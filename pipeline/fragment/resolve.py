@@ -21,9 +21,10 @@ _Z24_SCALE = np.float32(DEPTH_MAX)
 def resolved_colour(texels):
     """The average of (height, width, 4 samples, components) float32 texels, as the resolve shader sums them."""
     total = texels[:, :, 0]
-    for s in range(1, texels.shape[2]):
-        total = total + texels[:, :, s]
-    return total * _QUARTER
+    with np.errstate(over="ignore", invalid="ignore"):     # infinities and NaNs, as the shader makes them
+        for s in range(1, texels.shape[2]):
+            total = total + texels[:, :, s]
+        return total * _QUARTER
 
 
 def resolved_z24(z24):

@@ -50,6 +50,7 @@ def run_fragment_part(part_index, {parameters}):
     one = np.float32(1.0)
     zero = np.float32(0.0)
     pixel_centre = {pixel_centre}  # where pixel (0, 0) is in the planes: its centre, or its corner with multisampling
+    rgba8_blend = program_of(blend_state, RGBA8_PROGRAM)  # RGBA8 blending's program, as values (fragment/blending.py)
     for part in range(part_index, part_index + 1):
         span_z = np.empty(width, np.float32)
         span_z24 = np.empty(width, np.uint32)
@@ -277,21 +278,33 @@ SHADE_SPAN = check_template('''
                         span_color[i] = pack_unorm8(out_color)
                         span_alive[i] = alive
 {stop_after_fragment}
-                    color_row = color0[py, first:last + 1]  # depth test and output merge, branch free (SIMD)
+                    # depth test and output merge, branch free (SIMD): a loop for each case, so that none tests it;
+                    # indexed in place (a slice of a row costs its reference counting, per row)
                     if depth_test:
-                        depth_row = depth[py, first:last + 1]
+                        if blending:
+                            for i in range(last - first + 1):
+                                stored = depth[py, first + i]
+                                keep = span_alive[i] & passes(depth_function, span_z24[i], stored)
+                                old = color0[py, first + i]
+                                color0[py, first + i] = merge(old, run_program(old, span_color[i], rgba8_blend),
+                                                              color_masks[0]) if keep else old
+                                depth[py, first + i] = span_z24[i] if keep & depth_write else stored
+                        else:
+                            for i in range(last - first + 1):
+                                stored = depth[py, first + i]
+                                keep = span_alive[i] & passes(depth_function, span_z24[i], stored)
+                                old = color0[py, first + i]
+                                color0[py, first + i] = merge(old, span_color[i], color_masks[0]) if keep else old
+                                depth[py, first + i] = span_z24[i] if keep & depth_write else stored
+                    elif blending:
                         for i in range(last - first + 1):
-                            stored = depth_row[i]
-                            keep = span_alive[i] & passes(depth_function, span_z24[i], stored)
-                            old = color_row[i]
-                            color_row[i] = merge(old, blended(old, span_color[i], blending, blend_state),
-                                                 color_masks[0]) if keep else old
-                            depth_row[i] = span_z24[i] if keep & depth_write else stored
+                            old = color0[py, first + i]
+                            color0[py, first + i] = merge(old, run_program(old, span_color[i], rgba8_blend),
+                                                          color_masks[0]) if span_alive[i] else old
                     else:
                         for i in range(last - first + 1):
-                            old = color_row[i]
-                            color_row[i] = merge(old, blended(old, span_color[i], blending, blend_state),
-                                                 color_masks[0]) if span_alive[i] else old
+                            old = color0[py, first + i]
+                            color0[py, first + i] = merge(old, span_color[i], color_masks[0]) if span_alive[i] else old
 ''')
 SHADE_FRAGMENTS = check_template('''
                     for i in range(last - first + 1):  # each fragment: depth test, shader, output merge

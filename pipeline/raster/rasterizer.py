@@ -105,7 +105,23 @@ def row_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, la
 @kernel
 def quad_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, c3, dcdx3, dcdy3, py, first, last):
     """The covered pixels of row py within first..last of a convex quadrilateral (a line's: raster/lines.py):
-    where all four edge functions are > 0."""
+    where all four edge functions are > 0; a narrow one's by testing its pixels, as row_span does."""
+    if last - first < NARROW:
+        e0 = c0 + dcdy0 * FIXED_ONE * py - dcdx0 * FIXED_ONE * first
+        e1 = c1 + dcdy1 * FIXED_ONE * py - dcdx1 * FIXED_ONE * first
+        e2 = c2 + dcdy2 * FIXED_ONE * py - dcdx2 * FIXED_ONE * first
+        e3 = c3 + dcdy3 * FIXED_ONE * py - dcdx3 * FIXED_ONE * first
+        low, high = 1, 0
+        for px in range(first, last + 1):
+            if e0 > 0 and e1 > 0 and e2 > 0 and e3 > 0:
+                if low > high:
+                    low = px
+                high = px
+            e0 -= dcdx0 * FIXED_ONE
+            e1 -= dcdx1 * FIXED_ONE
+            e2 -= dcdx2 * FIXED_ONE
+            e3 -= dcdx3 * FIXED_ONE
+        return low, high
     first, last = covered_span(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, py, first, last)
     return edge_span(c3, dcdx3, dcdy3, py, first, last)
 
