@@ -175,6 +175,10 @@ def describe(function, kind):
                 raise ShaderCompileError(f"{where}: the built-in {parameter.name} is an input, not a uniform")
             interface.inputs.append(Variable(parameter.name, interface.builtins[parameter.name]))
             continue
+        if parameter.name.startswith("gl_"):        # a GLSL built-in this stage does not offer, or not here
+            raise ShaderCompileError(f"{where}: {parameter.name} is not a built-in input of a {kind} shader the "
+                                     f"emulator has (it has {', '.join(interface.builtins)}; per-sample shading's "
+                                     "gl_SampleID and gl_SamplePosition are not emulated)")
         if parameter.name not in annotations:
             raise ShaderCompileError(f"{where}: parameter {parameter.name!r} needs a type annotation")
         annotation = annotations[parameter.name]

@@ -50,3 +50,7 @@ def fragment_calls_recursive_helper(v_color: vec3) -> vec4:
 
 def fragment_calls_mutually_recursive_helpers(v_color: vec3) -> vec4:
     return vec4(v_color * ping(1.0, 1), 1.0)
+
+
+def fragment_reads_sample_id(v_color: vec3, gl_SampleID: int) -> vec4:
+    return vec4(v_color, float(gl_SampleID))

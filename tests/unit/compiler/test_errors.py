@@ -51,6 +51,12 @@ def test_link_error_unknown_varying(ctx):
         ctx.program(vertex_shader=broken.vertex, fragment_shader=broken.fragment_reads_unknown_varying)
 
 
+def test_an_unknown_built_in_input_is_named(ctx):
+    with pytest.raises(ShaderCompileError, match="gl_SampleID is not a built-in input of a fragment shader the "
+                                                 "emulator has .it has gl_FragCoord, gl_FrontFacing, gl_PointCoord"):
+        ctx.program(vertex_shader=broken.vertex, fragment_shader=broken.fragment_reads_sample_id)
+
+
 def test_missing_annotation(ctx):
     with pytest.raises(ShaderCompileError, match="v_color.*annotation"):
         ctx.program(vertex_shader=broken.vertex, fragment_shader=broken.fragment_without_annotation)
