@@ -10,6 +10,10 @@ every n-th band of 16 rows and walks all triangles in order, so the result is th
         equivalent, since shaders cannot write depth), the fragment shader, discard, colour write
         (UNORM8) and depth write.
 
+Into a 4x framebuffer (raster/multisample.py) the loop is written per sample where llvmpipe works per sample:
+coverage, z, the depth test and the writes of each pixel's four samples (stored side by side in the arrays),
+the shader still once per pixel; with GL_MULTISAMPLE off, 1x coverage written to all four samples.
+
 The generic parts are the functions of raster/, geometry/culling.py and fragment/; this module writes the
 loop that calls them around the program's fragment shader, with each varying component's interpolation
 spelled out (the qualifiers are known when the program is made). Each covered row span is interpolated
