@@ -275,3 +275,29 @@ def test_texel_fetch_of_a_sampler2DMS_reads_every_sample_as_llvmpipe():
     assert len(emulated) == len(expected) == 18
     for k, (ours, theirs) in enumerate(zip(emulated, expected)):
         assert ours == theirs, f"sample index {(0, 1, 2, 3, 4, -1)[k // 3]}, output {k % 3}"
+
+
+def uniform_colour(*, value: vec4) -> {"f_float": vec4, "f_half": vec2}:
+    return value, value.xy          # as given: arithmetic here would flush a denormal
+
+
+def _resolved_signs_and_denormals(ctx):
+    """Samples of -0.0 and of float32 denormals resolved: the resolve shader sums from +0.0 under DAZ/FTZ."""
+    multisampled = ctx.framebuffer([ctx.renderbuffer((6, 4), 4, samples=4, dtype="f4"),
+                                    ctx.renderbuffer((6, 4), 2, samples=4, dtype="f2")])
+    multisampled.use()
+    multisampled.clear(-0.0, -1e-8, 0.0, -0.0)                    # the half of -1e-8 toward zero: -0.0
+    prog = program_pair(ctx, python=(quad_vertex, uniform_colour))
+    prog["value"].value = (3e-39, -2e-39, 1e-38, -2e-38)
+    quad = ctx.buffer(np.array([-1, -1, 1, -1, -1, 1], "f4").tobytes())   # half of the pixels, some samples
+    ctx.vertex_array(prog, [(quad, "2f", "in_pos")]).render()
+    resolved = ctx.framebuffer([ctx.renderbuffer((6, 4), 4, dtype="f4"), ctx.renderbuffer((6, 4), 2, dtype="f2")])
+    ctx.copy_framebuffer(resolved, multisampled)
+    return [resolved.read(components=4, dtype="f4"), resolved.read(components=2, attachment=1, dtype="f2")]
+
+
+@pytest.mark.gl
+def test_the_resolve_sums_from_zero_with_denormals_flushed():
+    """Found by fuzz-states (seed 31, case 29): four -0.0 samples resolve to +0.0."""
+    emulated, expected = on_both(_resolved_signs_and_denormals)
+    assert emulated == expected
