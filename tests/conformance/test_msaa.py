@@ -301,3 +301,25 @@ def test_the_resolve_sums_from_zero_with_denormals_flushed():
     """Found by fuzz-states (seed 31, case 29): four -0.0 samples resolve to +0.0."""
     emulated, expected = on_both(_resolved_signs_and_denormals)
     assert emulated == expected
+
+
+def _scissored_clears(ctx):
+    """fbo.clear under scissors (one leaking for draws, one at a tile edge) writes every sample of the box only."""
+    colour, where = ctx.texture(SIZE, 4, samples=4), ctx.texture(SIZE, 4, samples=4, dtype="f4")
+    depth = ctx.depth_texture(SIZE, samples=4)
+    fbo = ctx.framebuffer([colour, where], depth)
+    fbo.use()
+    fbo.clear(0.2, 0.3, 0.4, 0.5, depth=0.25)
+    for box, value in (((13, 9, 30, 22), 0.75), ((64, 7, 30, 22), 0.5)):
+        fbo.scissor = box
+        fbo.clear(0.9, 0.8, value, 0.6, depth=value)
+    fbo.scissor = None
+    fbo.use()
+    return _samples(ctx, colour, where, depth)
+
+
+@pytest.mark.gl
+def test_scissored_clears_write_every_sample_of_the_box():
+    emulated, expected = on_both(_scissored_clears)
+    for name, ours, theirs in zip(NAMES, emulated, expected):
+        assert (ours.view(np.uint8) == theirs.view(np.uint8)).all(), name
