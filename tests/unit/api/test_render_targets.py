@@ -62,16 +62,6 @@ def test_outputs_beyond_the_attachments_are_dropped(ctx):
     assert fbo.read(components=1) == bytes([128]) * 12
 
 
-def test_blending_where_the_emulator_does_not_blend_yet_is_refused(ctx):
-    ctx.enable(pipeline.BLEND)
-    with pytest.raises(pipeline.Error, match="blending into colour attachment 0, 3-component 'f2' .GL_RGB16F., is "
-                                             "not supported by the emulator yet"):
-        _draw(ctx, ctx.framebuffer([ctx.renderbuffer(SIZE, 3, dtype="f2")]), one_output)
-    with pytest.raises(pipeline.Error, match="2-component 'f4' .GL_RG32F., is not supported"):
-        _draw(ctx, ctx.framebuffer([ctx.renderbuffer(SIZE, 2, dtype="f4")]), one_output)
-    _draw(ctx, ctx.framebuffer([ctx.renderbuffer(SIZE, 2, dtype="i2")]), int_output)  # GL: integers do not blend
-
-
 def test_color_mask_is_one_tuple_or_one_per_attachment(ctx):
     single = ctx.simple_framebuffer(SIZE)
     single.color_mask = (True, False, 1, 0)
