@@ -40,10 +40,10 @@ from pipeline.shading.integer import floatBitsToInt, uint_wrap
 from pipeline.sampling.texture_state import {', '.join(view.__name__ for view in VIEWS.values())}
 from pipeline.kernels.jit import kernel, parallel_kernel
 from pipeline.kernels.denormals import flush_denormals, restore_fp_state
-from pipeline.raster.rasterizer import (snap, signed_area, edge_setup, pixel_bounds, row_span, quad_span, owns_rows,
-                                       BAND_BITS)
+from pipeline.raster.rasterizer import (snap, signed_area, edge_setup, pixel_bounds, scissored, row_span, quad_span,
+                                       owns_rows, BAND_BITS)
 from pipeline.raster.interpolation import setup_deltas, plane, evaluate, depth_offset
-from pipeline.raster.multisample import (snap_at_corner, corner_pixel_bounds, leaky_scissor_start, sample_span,
+from pipeline.raster.multisample import (snap_at_corner, corner_pixel_bounds, leaky_scissored, sample_span,
                                          covered_pixels, in_span)
 from pipeline.raster.points import fixed_width, point_square, point_coord_planes
 from pipeline.raster.lines import line_setup, quad_bounds, line_plane

@@ -88,7 +88,7 @@ TRIANGLE_SETUP = check_template('''
             # the scissor box bounds the pixels, as llvmpipe's scissor planes bound coverage (lp_setup_tri.c):
             # a quad's lanes outside it are helpers
             py_first, py_last = {pixel_bounds}(sy0, sy1, sy2, height)
-            py_first, py_last = max(py_first, {scissor_y0}), min(py_last, scissor[3] - 1)
+            py_first, py_last = {scissored}(py_first, py_last, scissor[1], scissor[3])
             if not owns_rows(part, n_threads, py_first, py_last):
                 continue
             if cull_mode != 0 and through_pipeline[t] and draw_stage_culls(
@@ -114,7 +114,7 @@ TRIANGLE_SETUP = check_template('''
             c1, dcdx1, dcdy1 = edge_setup(sx1, sy1, sx2, sy2)
             c2, dcdx2, dcdy2 = edge_setup(sx2, sy2, sx0, sy0)
             px_first, px_last = {pixel_bounds}(sx0, sx1, sx2, width)
-            px_first, px_last = max(px_first, {scissor_x0}), min(px_last, scissor[2] - 1)
+            px_first, px_last = {scissored}(px_first, px_last, scissor[0], scissor[2])
             if px_first > px_last:
                 continue
 ''')
@@ -615,8 +615,7 @@ def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), pri
         primitive_setup=setup.strip("\n").format(  # llvmpipe's snapping and bounds, per sample or per pixel
             snap="snap_at_corner" if per_sample else "snap",
             pixel_bounds="corner_pixel_bounds" if per_sample else "pixel_bounds",
-            scissor_x0="leaky_scissor_start(scissor[0])" if per_sample else "scissor[0]",
-            scissor_y0="leaky_scissor_start(scissor[1])" if per_sample else "scissor[1]"),
+            scissored="leaky_scissored" if per_sample else "scissored"),
         uniform_loads=uniform_loads(program, shader, "    "),
         plane_defaults="\n".join(code["defaults"]) or "            pass",
         span_arrays="\n".join(code["span_arrays"]) or "        pass",

@@ -46,10 +46,14 @@ def corner_pixel_bounds(x0, x1, x2, limit):
 
 
 @kernel
-def leaky_scissor_start(start):
-    """Where the scissor lets the first samples through, with multisampling: a column (row) early, unless the box
-    starts at a tile edge."""
-    return start - 1 if start % TILE != 0 else start
+def leaky_scissored(first, last, start, end):
+    """A triangle's pixels first..last along one axis within the scissor's start..end - 1, as multisampling lets
+    its samples through: a column (row) early, unless the box starts at a tile edge; none if the triangle's
+    box misses the scissor's (llvmpipe then bins it nowhere)."""
+    low, high = max(first, start), min(last, end - 1)
+    if low > high:
+        return low, high
+    return max(first, start - 1 if start % TILE != 0 else start), high
 
 
 @kernel

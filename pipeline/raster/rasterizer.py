@@ -50,6 +50,12 @@ def pixel_bounds(x0, x1, x2, limit):
 
 
 @kernel
+def scissored(first, last, start, end):
+    """Pixels first..last along one axis within the scissor's start..end - 1."""
+    return max(first, start), min(last, end - 1)
+
+
+@kernel
 def edge_span(c, dcdx, dcdy, py, first, last):
     """The pixels first..last of row py where one edge function is > 0, as an interval: with
     A = c + dcdy*256*py and S = dcdx*256, E(px) = A - S*px > 0 solved exactly in integers."""

@@ -85,6 +85,8 @@ CASES = {
     "scissor (13, 9, 30, 22)": dict(kind="random", scissor=(13, 9, 30, 22)),
     "scissor at a tile edge (64, 7, 30, 60)": dict(kind="random", scissor=(64, 7, 30, 60)),
     "scissor (63, 65, 30, 9)": dict(kind="random", scissor=(63, 65, 30, 9)),
+    # a triangle whose box misses the scissor's is dropped, even where it would leak (fuzz-states seed 31 case 1263)
+    "scissor (37, 5, 60, 70), small triangles": dict(kind="small", scissor=(37, 5, 60, 70)),
     "GL_MULTISAMPLE off": dict(kind="random", multisample=False),
     "GL_MULTISAMPLE off, scissor": dict(kind="random", multisample=False, scissor=(13, 9, 30, 22)),
     "GL_MULTISAMPLE off, derivatives": dict(kind="small", multisample=False, shader=derivative),
