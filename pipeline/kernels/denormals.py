@@ -25,18 +25,23 @@ def _mxcsr_call(builder, name, slot):
     builder.call(function, [builder.bitcast(slot, ir.IntType(8).as_pointer())])
 
 
+def _changed_mxcsr(builder, change):
+    """Loads MXCSR changed by change(builder, before); returns the value before."""
+    if not X86:
+        return ir.Constant(ir.IntType(32), 0)
+    slot = cgutils.alloca_once(builder, ir.IntType(32))
+    _mxcsr_call(builder, "stmxcsr", slot)
+    before = builder.load(slot)
+    builder.store(change(builder, before), slot)
+    _mxcsr_call(builder, "ldmxcsr", slot)
+    return before
+
+
 @intrinsic
 def _set_daz_ftz(typingctx):
     """Sets DAZ and FTZ; returns the MXCSR before."""
     def codegen(context, builder, signature, arguments):
-        if not X86:
-            return ir.Constant(ir.IntType(32), 0)
-        slot = cgutils.alloca_once(builder, ir.IntType(32))
-        _mxcsr_call(builder, "stmxcsr", slot)
-        before = builder.load(slot)
-        builder.store(builder.or_(before, ir.Constant(ir.IntType(32), _DAZ_FTZ)), slot)
-        _mxcsr_call(builder, "ldmxcsr", slot)
-        return before
+        return _changed_mxcsr(builder, lambda b, before: b.or_(before, ir.Constant(ir.IntType(32), _DAZ_FTZ)))
     return types.uint32(), codegen
 
 
@@ -44,14 +49,8 @@ def _set_daz_ftz(typingctx):
 def _clear_daz_ftz(typingctx):
     """Clears DAZ and FTZ; returns the MXCSR before."""
     def codegen(context, builder, signature, arguments):
-        if not X86:
-            return ir.Constant(ir.IntType(32), 0)
-        slot = cgutils.alloca_once(builder, ir.IntType(32))
-        _mxcsr_call(builder, "stmxcsr", slot)
-        before = builder.load(slot)
-        builder.store(builder.and_(before, ir.Constant(ir.IntType(32), ~_DAZ_FTZ & 0xFFFFFFFF)), slot)
-        _mxcsr_call(builder, "ldmxcsr", slot)
-        return before
+        return _changed_mxcsr(builder, lambda b, before: b.and_(before, ir.Constant(ir.IntType(32),
+                                                                                   ~_DAZ_FTZ & 0xFFFFFFFF)))
     return types.uint32(), codegen
 
 
