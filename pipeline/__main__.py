@@ -14,6 +14,7 @@ import sys
 # name -> (module, one-line help)
 SUBCOMMANDS = {
     "compare": ("pipeline.tools.compare", "draw a scene on the emulator and on OpenGL and compare"),
+    "explain": ("pipeline.tools.explain", "list every fragment that reached one pixel of a scene, and what became of it"),
     "fuzz": ("pipeline.tools.fuzz", "draw random scenes on both and shrink any that differ"),
     "fuzz-shaders": ("pipeline.tools.shader_fuzz", "compile, refuse and draw random shader programs in one process"),
     "fuzz-expressions": ("pipeline.tools.expression_fuzz", "random expressions on both pipelines and in debug mode, bit for bit"),

@@ -4,7 +4,8 @@ rasterization with the fragment stage, depth test and output merge. Each stage i
 plans a draw (DrawPlan) and drives its batches through them.
 
 `draw_triangles` draws; `draw_triangles_timed` draws the same and adds each stage's time to a dict, running
-the timing variants of the fragment loop (kernels.fragment_loop.STAGES) to split its fused stages."""
+the timing variants of the fragment loop (kernels.fragment_loop.STAGES) to split its fused stages;
+`draw_triangles_recorded` draws the same with the loop's pixel-history variant (pipeline/history.py)."""
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -34,11 +35,20 @@ class Batch:
     fetched_starts: np.ndarray    # where each segment's run of fetched_slots starts (and a last end)
     first_instance: int
     instances: int
+    first_primitive: int          # the draw's index of the batch's first triangle (or line, or point)
     vertex_outputs: dict = field(default_factory=dict)  # per compiled program: its VertexOutputs for this batch
 
     def __post_init__(self):
         self.n_per_instance = max(len(self.vertex_ids), 1)
         self.n_slots = len(self.vertex_ids) * self.instances
+
+    def primitive_ids(self, sources, first_primitive):
+        """(primitive in the draw, instance) of each of the rows `sources` of `triangles` (None: all rows), the
+        draw's primitives counted from `first_primitive`."""
+        rows = np.arange(len(self.triangles)) if sources is None else np.asarray(sources)
+        per_instance = max(len(self.triangles) // self.instances, 1)
+        return np.stack([first_primitive + self.first_primitive + rows % per_instance,
+                         self.first_instance + rows // per_instance], axis=1).astype(np.int32)
 
 
 @dataclass
@@ -112,7 +122,7 @@ class DrawPlan:
                      segment_of_triangle=np.arange(first, last) // per_segment - first_segment,
                      fetched_slots=slot_of(fetched_ids),
                      fetched_starts=np.cumsum([0] + [len(f) for f in fetched]),
-                     first_instance=first_instance, instances=n_instances)
+                     first_instance=first_instance, instances=n_instances, first_primitive=first)
 
 
 def draw_triangles(kernels, plan, uniforms, colors, size, depth, state):
@@ -126,9 +136,32 @@ def draw_triangles(kernels, plan, uniforms, colors, size, depth, state):
     n_threads = 1 if compiled.debug else threads()
     with _restored_on_failure(plan, compiled, colors, depth):
         for batch in plan:
-            primitives = _geometry(compiled, plan, uniforms[0], batch, state)
+            primitives, _ = _geometry(compiled, plan, uniforms[0], batch, state)
             compiled.call_fragment_kernel(compiled.run_fragment_stage, *primitives, uniforms[1], colors, size, depth,
                                           state, n_threads)
+
+
+def draw_triangles_recorded(kernels, plan, uniforms, colors, size, depth, state, recording, first_primitive=0):
+    """draw_triangles with the pixel-history variant of the loop (kernels[HISTORY]), handing `recording`
+    (history.DrawRecording) the fragments that reached its pixels; `first_primitive`: the index in the draw
+    of the plan's first primitive (a draw with primitive restart has a plan per run). A batch whose records
+    overflow their arrays is drawn again, from the framebuffer as it was, with arrays large enough."""
+    compiled = kernels[fragment_loop.HISTORY]
+    n_threads = 1 if compiled.debug else threads()
+    arrays = (*colors, depth)
+    with _restored_on_failure(plan, compiled, colors, depth):
+        for batch in plan:
+            primitives, sources = _geometry(compiled, plan, uniforms[0], batch, state)
+            ids = batch.primitive_ids(sources, first_primitive)
+            before = [a.copy() for a in arrays]
+            while True:
+                buffers = recording.buffers(ids)
+                compiled.call_fragment_kernel(compiled.run_fragment_stage, *primitives, uniforms[1], colors, size,
+                                              depth, state, n_threads, buffers)
+                if recording.collect(buffers):
+                    break
+                for array, copy in zip(arrays, before):
+                    array[...] = copy
 
 
 def draw_triangles_timed(kernels, plan, uniforms, colors, size, depth, state, stage_times):
@@ -141,7 +174,7 @@ def draw_triangles_timed(kernels, plan, uniforms, colors, size, depth, state, st
             start = time.perf_counter()
             outputs, outside = _vertex_stage(compiled, plan, uniforms[0], batch, state)
             after_vertex = time.perf_counter()
-            primitives = _clip_stage(compiled, batch, outputs, outside, state)
+            primitives, _ = _clip_stage(compiled, batch, outputs, outside, state)
             _add(stage_times, "vertex", after_vertex - start)
             _add(stage_times, "clip", time.perf_counter() - after_vertex)
             cumulative = []
@@ -203,9 +236,10 @@ _FRONT = np.ones(1, np.bool_)
 
 def _clip_stage(compiled, batch, outputs, outside, state):
     """The batch's primitives after clipping, as the fragment loop takes them: (rows, through_pipeline, window,
-    varyings, point sizes, line facing). A point whose centre is outside a clip plane is dropped, the others
-    pass untouched (draw_pipe_clip.c clip_point); lines and triangles are clipped; in wireframe, triangles
-    become the lines of their edges (unfilled.py), each with its triangle's face (other lines face front)."""
+    varyings, point sizes, line facing), and the batch row each comes from (None: the batch's rows as they are).
+    A point whose centre is outside a clip plane is dropped, the others pass untouched (draw_pipe_clip.c
+    clip_point); lines and triangles are clipped; in wireframe, triangles become the lines of their edges
+    (unfilled.py), each with its triangle's face (other lines face front)."""
     n_slots = batch.n_slots
     window = outputs.window
     varyings = outputs.varyings.reshape(n_slots, -1)
@@ -213,30 +247,32 @@ def _clip_stage(compiled, batch, outputs, outside, state):
     scale, translate = viewport.viewport_transform_constants(state.viewport, state.depth_range)
     positions = outputs.positions.reshape(n_slots, 4)
     if state.wireframe:
-        window, varyings, lines, facing = unfilled.wireframe_lines(
+        window, varyings, lines, facing, sources = unfilled.wireframe_lines(
             positions, window, varyings, rows, outputs.codes, compiled.program.interpolation_modes, scale, translate,
             state.first_provoking, state.cull_mode, state.front_is_ccw, state.wireframe_offset, state.offset_units,
             state.offset_factor)
-        return lines, np.zeros(len(lines), np.bool_), window, varyings, outputs.point_sizes, facing
+        return (lines, np.zeros(len(lines), np.bool_), window, varyings, outputs.point_sizes, facing), sources
     not_through = np.zeros(len(rows), np.bool_)
     if not outside:
         facing = np.ones(len(rows), np.bool_) if compiled.primitive == LINES else _FRONT
-        return rows, not_through, window, varyings, outputs.point_sizes, facing
+        return (rows, not_through, window, varyings, outputs.point_sizes, facing), None
     if compiled.primitive == POINTS:
-        rows = rows[outputs.codes[rows[:, 0]] == 0]
-        return rows, not_through[:len(rows)], window, varyings, outputs.point_sizes, _FRONT
+        sources = np.flatnonzero(outputs.codes[rows[:, 0]] == 0)
+        rows = rows[sources]
+        return (rows, not_through[:len(rows)], window, varyings, outputs.point_sizes, _FRONT), sources
     if compiled.primitive == LINES:
-        window, varyings, lines = clipping.clip_lines(positions, window, varyings, rows, outputs.codes,
-                                                      compiled.program.interpolation_modes, scale, translate,
-                                                      state.first_provoking)
-        return lines, np.zeros(len(lines), np.bool_), window, varyings, outputs.point_sizes, np.ones(len(lines), np.bool_)
+        window, varyings, lines, sources = clipping.clip_lines(positions, window, varyings, rows, outputs.codes,
+                                                               compiled.program.interpolation_modes, scale, translate,
+                                                               state.first_provoking)
+        facing = np.ones(len(lines), np.bool_)
+        return (lines, np.zeros(len(lines), np.bool_), window, varyings, outputs.point_sizes, facing), sources
     # some vertex is outside a clip plane: Mesa's pipeline and the clipper
     through_pipeline = clipping.through_pipeline(outputs.codes, batch.fetched_slots, batch.fetched_starts,
                                                  batch.segment_of_triangle, batch.instances, len(batch.vertex_ids))
-    _, window, varyings, triangles, through_pipeline = clipping.clip_triangles(
+    _, window, varyings, triangles, through_pipeline, sources = clipping.clip_triangles(
         positions, window, varyings, rows, outputs.codes, through_pipeline, compiled.program.interpolation_modes,
         scale, translate, state.first_provoking)
-    return triangles, through_pipeline, window, varyings, outputs.point_sizes, _FRONT
+    return (triangles, through_pipeline, window, varyings, outputs.point_sizes, _FRONT), sources
 
 
 def _geometry(compiled, plan, vertex_uniforms, batch, state):

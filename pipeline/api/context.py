@@ -1,7 +1,8 @@
 """moderngl.Context's counterpart: fixed-function state and the factories of the other objects."""
 import numpy as np
 
-from ..draw import draw_triangles, draw_triangles_timed
+from ..draw import draw_triangles, draw_triangles_recorded, draw_triangles_timed
+from ..history import PixelHistory
 from ..fragment import blending, depth_test, output_merge
 from ..geometry import clipping, culling, primitive_assembly
 from ..geometry.viewport import viewport_transform_constants
@@ -42,9 +43,13 @@ class Context(StrictAttributes):
     # clears do not read (they go to the one bound, self._bound)
     _PUBLIC = ("debug", "stage_times", "fbo", "version_code", "extra")
 
-    def __init__(self, debug=False, stage_timing=False):
+    def __init__(self, debug=False, stage_timing=False, history=None):
+        if stage_timing and history is not None:
+            raise Error("create_context: stage_timing and history cannot be combined (the times would include "
+                        "the recording)")
         self.debug = debug
         self.stage_times = {} if stage_timing else None   # seconds per draw.STAGES, summed over the draws
+        self._history = None if history is None else PixelHistory(history)  # pipeline/history.py
         self.fbo = None
         self._bound = None        # the framebuffer bound by the last use(): what draws and clears write
         self._depth_mask = True   # GL's glDepthMask, as moderngl's use(), clear() and depth_mask setter leave it
@@ -473,10 +478,20 @@ class Context(StrictAttributes):
         pass
 
     # -- drawing
+    def pixel_history(self, x, y, framebuffer=None):
+        """The fragments that reached pixel (x, y) (GL window coordinates) in draw order, as dicts
+        (pipeline/history.py); with `framebuffer`, only those of draws into it. The context must have been made
+        with create_context(history=[..., (x, y), ...])."""
+        if self._history is None:
+            raise Error("pixel_history: this context records no pixel history (create_context(history=[(x, y), "
+                        "...]) names the pixels to record)")
+        return self._history.of(x, y, framebuffer)
+
     def _draw(self, vao, mode, vertices, first, instances):
         fbo = self._bound
         if fbo is None:
             raise Error("render: no framebuffer is bound (call fbo.use())")
+        recording = None if self._history is None else self._history.next_draw(vao.program._linked, fbo)
         if vertices == 0 or instances == 0:
             return
         if self._flags & RASTERIZER_DISCARD:
@@ -542,8 +557,13 @@ class Context(StrictAttributes):
         try:
             plans = vao._plans(mode, vertices, first, instances, state.first_provoking)
             kernels, uniforms = program._kernels_for(layout, primitive, *state.kernel_key()), program._draw_uniforms()
+            first_primitive = 0
             for plan in plans:
-                if self.stage_times is None:
+                if recording is not None:
+                    draw_triangles_recorded(kernels, plan, uniforms, colors, fbo.size, depth, state, recording,
+                                            first_primitive)
+                    first_primitive += plan.n_triangles
+                elif self.stage_times is None:
                     draw_triangles(kernels, plan, uniforms, colors, fbo.size, depth, state)
                 else:
                     draw_triangles_timed(kernels, plan, uniforms, colors, fbo.size, depth, state, self.stage_times)
@@ -633,11 +653,12 @@ class _NoIncludes(dict):
     __setitem__ = update = setdefault = __ior__ = _refuse
 
 
-def create_context(debug=False, stage_timing=False):
+def create_context(debug=False, stage_timing=False, history=None):
     """A new emulator context. debug=True runs shaders and stage loops as plain Python (slow, steppable);
     stage_timing=True compiles the stage-timing variants of the loops and sums each stage's time in
-    ctx.stage_times (pipeline.draw.STAGES; the draws are slower)."""
-    return Context(debug=debug, stage_timing=stage_timing)
+    ctx.stage_times (pipeline.draw.STAGES; the draws are slower); history=[(x, y), ...] records every fragment
+    that reaches those pixels, for ctx.pixel_history(x, y) (pipeline/history.py; the draws are slower)."""
+    return Context(debug=debug, stage_timing=stage_timing, history=history)
 
 
 def check_unit(unit, what):

@@ -137,11 +137,13 @@ class Program(StrictAttributes):
     def _kernels_for(self, layout, primitive=TRIANGLES, multisampling=SINGLE):
         """The drawing loop of a primitive (TRIANGLES, POINTS or LINES) into colour attachments of the formats
         `layout` (a tuple of RenderTarget), rasterized as `multisampling` says (raster.multisample), and with
-        ctx.stage_times the loop variants that time the fused stages: compiled at the first such draw."""
+        ctx.stage_times the loop variants that time the fused stages, or with pixel history its recording variant:
+        compiled at the first such draw."""
         key = (layout, primitive, multisampling)
         kernels = self._compiled.get(key)
         if kernels is None:
-            variants = fragment_loop.STAGES if self.ctx.stage_times is not None else (fragment_loop.DRAW,)
+            variants = (fragment_loop.HISTORY,) if self.ctx._history is not None else \
+                fragment_loop.STAGES if self.ctx.stage_times is not None else (fragment_loop.DRAW,)
             kernels = self._compiled[key] = {
                 variant: compile_program(self._linked, debug=self.ctx.debug, variant=variant, layout=layout,
                                          primitive=primitive, multisampling=multisampling)
@@ -154,7 +156,7 @@ class Program(StrictAttributes):
         if not self._sampler_uniforms:
             return self._uniform_arrays
         stages = [list(arrays) for arrays in self._uniform_arrays]
-        builtins = self._kernels[fragment_loop.DRAW].builtins
+        builtins = next(iter(self._kernels.values())).builtins   # every variant's are the same
         fbo = self.ctx._bound
         attached = tuple(fbo.color_attachments) + (fbo.depth_attachment,) if fbo is not None else ()
         for stage, i, variable in self._sampler_uniforms:

@@ -40,6 +40,7 @@ from pipeline.shading.integer import floatBitsToInt, uint_wrap
 from pipeline.sampling.texture_state import {', '.join(view.__name__ for view in VIEWS.values())}
 from pipeline.kernels.jit import kernel, parallel_kernel
 from pipeline.kernels.denormals import flush_denormals, restore_fp_state
+from pipeline.kernels.history import watched_pixel
 from pipeline.raster.rasterizer import (snap, signed_area, edge_setup, pixel_bounds, scissored, row_span, quad_span,
                                        owns_rows, BAND_BITS)
 from pipeline.raster.interpolation import setup_deltas, plane, evaluate, depth_offset
@@ -99,11 +100,12 @@ class CompiledProgram:
     layout: tuple = (RGBA8,)      # the colour attachments' formats the fragment loop writes
     primitive: int = TRIANGLES    # what it draws: TRIANGLES, POINTS or LINES
     multisampling: int = SINGLE   # raster.multisample's SINGLE, PER_SAMPLE or PIXEL_ON_SAMPLES
+    records_history: bool = False  # the pixel-history variant (fragment_loop.HISTORY): its caller takes `history`
 
     def __post_init__(self):
         # the Python functions that call the loops, generated from their declared parameters
         self.call_vertex_kernel = interface.vertex_kernel(self.program).caller()
-        self.call_fragment_kernel = interface.fragment_kernel(self.program, self.layout).caller()
+        self.call_fragment_kernel = interface.fragment_kernel(self.program, self.layout, self.records_history).caller()
         if self.debug:       # the loops run as Python in this thread: its float state restored even on an error
             self.call_vertex_kernel = _restoring_fp_state(self.call_vertex_kernel)
             self.call_fragment_kernel = _restoring_fp_state(self.call_fragment_kernel)
@@ -130,8 +132,8 @@ def _module_source(program, key, variant, in_quads, layout, primitive, multisamp
         *([f"{', '.join(name for name, _ in vertex_loop.struct_names(program).values())}, = "
            f"registered_structs({key!r})"] if program.uniform_structs else []),
         vertex_loop.generate(program, interface.vertex_kernel(program)),
-        fragment_loop.generate(program, interface.fragment_kernel(program, layout), variant, in_quads, layout,
-                               primitive, multisampling),
+        fragment_loop.generate(program, interface.fragment_kernel(program, layout, variant == fragment_loop.HISTORY),
+                               variant, in_quads, layout, primitive, multisampling),
     ])
 
 
@@ -162,8 +164,8 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW, layout=(RG
             if isinstance(value, numba.core.registry.CPUDispatcher):  # returns float32 as a Python float
                 namespace[helper] = value.py_func
         return CompiledProgram(program, namespace["run_vertex_shader"], namespace["run_fragment_stage"], True,
-                               _builtins(vertex_types, fragment_types), layout, primitive,
-                               multisampling)
+                               _builtins(vertex_types, fragment_types), layout, primitive, multisampling,
+                               variant == fragment_loop.HISTORY)
     if key not in _registry:
         _registry[key] = (transform(program.vertex.function, "vertex", f"pipeline_shaders_{key}_vertex",
                                     vertex_types),
@@ -184,14 +186,15 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW, layout=(RG
         sys.modules[module_name] = module
     try:
         module.run_vertex_shader.compile(interface.vertex_kernel(program).signature)
-        module.run_fragment_stage.compile(interface.fragment_kernel(program, layout).signature)
+        module.run_fragment_stage.compile(
+            interface.fragment_kernel(program, layout, variant == fragment_loop.HISTORY).signature)
     except (numba.core.errors.NumbaError, numba.core.errors.UnsupportedBytecodeError) as error:
         if os.environ.get("PIPELINE_NUMBA_ERRORS"):      # for work on the pipeline: Numba's whole message
             print(error, file=sys.stderr)
         raise ShaderCompileError(explain(error, program)) from None
     return CompiledProgram(program, module.run_vertex_shader, module.run_fragment_stage, False,
-                           _builtins(vertex_types, fragment_types), layout, primitive,
-                               multisampling)
+                           _builtins(vertex_types, fragment_types), layout, primitive, multisampling,
+                           variant == fragment_loop.HISTORY)
 
 
 def _builtins(*stage_types):

@@ -164,10 +164,10 @@ def through_pipeline(codes, fetched_slots, fetched_starts, segment_of_triangle, 
 def clip_triangles(positions, window, varyings, triangles, codes, through_pipeline, modes, scale, translate,
                    first_provoking):
     """Clip every triangle (`codes`: the vertices' outcodes; `window`: their window coordinates). Returns
-    (positions, window, varyings, triangles, through_pipeline) of the clipped draw, the clipper's new
+    (positions, window, varyings, triangles, through_pipeline, sources) of the clipped draw, the clipper's new
     vertices given window coordinates as Mesa's C code computes them; through_pipeline marks the triangles
     that Mesa sends through its draw pipeline (see primitive_assembly.segments), which the clipper's own
-    output always is."""
+    output always is; sources[i] is the input triangle output triangle i comes from."""
     n_vertices, n_varyings = varyings.shape
     n_clipped = 0
     n_rejected = 0
@@ -179,7 +179,7 @@ def clip_triangles(positions, window, varyings, triangles, codes, through_pipeli
             else:
                 n_rejected += 1
     if n_clipped == 0 and n_rejected == 0:  # nothing to do: no copies
-        return positions, window, varyings, triangles, through_pipeline
+        return positions, window, varyings, triangles, through_pipeline, np.arange(triangles.shape[0]).astype(np.int32)
 
     width = 4 + n_varyings
     capacity = n_vertices + n_clipped * (MAX_POLYGON + 1)
@@ -191,6 +191,7 @@ def clip_triangles(positions, window, varyings, triangles, codes, through_pipeli
     out_varyings[:n_vertices] = varyings
     out_triangles = np.empty((triangles.shape[0] + n_clipped * (MAX_POLYGON - 3), 3), np.int32)
     out_through_pipeline = np.empty(out_triangles.shape[0], np.bool_)
+    out_sources = np.empty(out_triangles.shape[0], np.int32)
 
     poly = np.empty((MAX_POLYGON + 1, width), np.float32)
     scratch = np.empty((MAX_POLYGON + 1, width), np.float32)
@@ -207,6 +208,7 @@ def clip_triangles(positions, window, varyings, triangles, codes, through_pipeli
             out_triangles[n_out, 1] = b
             out_triangles[n_out, 2] = c
             out_through_pipeline[n_out] = through_pipeline[t]
+            out_sources[n_out] = t
             n_out += 1
             continue
         if codes[a] & codes[b] & codes[c]:
@@ -251,9 +253,10 @@ def clip_triangles(positions, window, varyings, triangles, codes, through_pipeli
             out_triangles[n_out, first + 1] = indices[i]
             out_triangles[n_out, 2 - 2 * first] = indices[0]
             out_through_pipeline[n_out] = True
+            out_sources[n_out] = t
             n_out += 1
     return (out_positions[:n_out_vertices], out_window[:n_out_vertices], out_varyings[:n_out_vertices],
-            out_triangles[:n_out], out_through_pipeline[:n_out])
+            out_triangles[:n_out], out_through_pipeline[:n_out], out_sources[:n_out])
 
 
 @kernel
@@ -261,20 +264,22 @@ def clip_lines(positions, window, varyings, lines, codes, modes, scale, translat
     """Clip every line (rows (v0, v1, v1)) as draw_pipe_clip.c clip_line does: each end outside a plane
     moves to the largest t of the planes it is outside of, interpolated from the two original ends, its window
     position computed in C (viewport.window_of_clipped_vertex), its flat varyings the provoking vertex's. A
-    line wholly outside one plane, or whose t0 + t1 reaches 1, is dropped. Returns (window, varyings, lines)."""
+    line wholly outside one plane, or whose t0 + t1 reaches 1, is dropped. Returns (window, varyings, lines,
+    sources): sources[i], the input line output line i is."""
     n_vertices, n_varyings = varyings.shape
     n_new = 0
     for t in range(lines.shape[0]):
         if (codes[lines[t, 0]] | codes[lines[t, 1]]) != 0:
             n_new += 2
     if n_new == 0:
-        return window, varyings, lines
+        return window, varyings, lines, np.arange(lines.shape[0]).astype(np.int32)
     width = 4 + n_varyings
     out_window = np.empty((n_vertices + n_new, 4), np.float32)
     out_varyings = np.empty((n_vertices + n_new, n_varyings), np.float32)
     out_window[:n_vertices] = window
     out_varyings[:n_vertices] = varyings
     out_lines = np.empty_like(lines)
+    out_sources = np.empty(lines.shape[0], np.int32)
     ends = np.empty((2, width), np.float32)
     new = np.empty((1, width), np.float32)
     n_out_vertices, n_out = n_vertices, 0
@@ -283,6 +288,7 @@ def clip_lines(positions, window, varyings, lines, codes, modes, scale, translat
         code_a, code_b = codes[a], codes[b]
         if (code_a | code_b) == 0:
             out_lines[n_out] = lines[t]
+            out_sources[n_out] = t
             n_out += 1
             continue
         if code_a & code_b:
@@ -325,5 +331,6 @@ def clip_lines(positions, window, varyings, lines, codes, modes, scale, translat
             out_lines[n_out, k] = n_out_vertices
             n_out_vertices += 1
         out_lines[n_out, 2] = out_lines[n_out, 1]
+        out_sources[n_out] = t
         n_out += 1
-    return out_window[:n_out_vertices], out_varyings[:n_out_vertices], out_lines[:n_out]
+    return out_window[:n_out_vertices], out_varyings[:n_out_vertices], out_lines[:n_out], out_sources[:n_out]

@@ -19,8 +19,9 @@ EDGE_0, EDGE_1, EDGE_2 = 1, 2, 4      # DRAW_PIPE_EDGE_FLAG_0..2: the edges v0-v
 @kernel
 def wireframe_lines(positions, window, varyings, triangles, codes, modes, scale, translate, first_provoking,
                     cull_mode, front_is_ccw, polygon_offset, offset_units, offset_factor):
-    """(window, varyings, lines (L, 3) rows (v0, v1, v1), front facing (L,)) of the triangles' edges: three new
-    vertices per drawn triangle (offset and flat-shaded), up to three lines each."""
+    """(window, varyings, lines (L, 3) rows (v0, v1, v1), front facing (L,), sources (L,): the triangle each line
+    is an edge of) of the triangles' edges: three new vertices per drawn triangle (offset and flat-shaded), up
+    to three lines each."""
     n_vertices, n_varyings = varyings.shape
     width = 4 + n_varyings + 2                          # and the two edge flags
     capacity = triangles.shape[0] * (MAX_POLYGON - 2) * 3
@@ -28,6 +29,7 @@ def wireframe_lines(positions, window, varyings, triangles, codes, modes, scale,
     out_varyings = np.empty((capacity, n_varyings), np.float32)
     out_lines = np.empty((capacity, 3), np.int32)
     out_facing = np.empty(capacity, np.bool_)
+    out_sources = np.empty(capacity, np.int32)
     poly = np.empty((MAX_POLYGON + 1, width), np.float32)
     scratch = np.empty((MAX_POLYGON + 1, width), np.float32)
     origin = np.empty(MAX_POLYGON + 1, np.int64)
@@ -107,6 +109,7 @@ def wireframe_lines(positions, window, varyings, triangles, codes, modes, scale,
                     out_lines[n_out, 0] = first + start
                     out_lines[n_out, 1] = out_lines[n_out, 2] = first + end
                     out_facing[n_out] = front
+                    out_sources[n_out] = t
                     n_out += 1
     return (out_window[:n_out_vertices], out_varyings[:n_out_vertices], out_lines[:n_out],
-            out_facing[:n_out])
+            out_facing[:n_out], out_sources[:n_out])

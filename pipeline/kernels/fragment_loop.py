@@ -30,11 +30,14 @@ from ..api.constants import LINES, POINTS, TRIANGLES
 from ..fragment.render_targets import RGBA8
 from ..raster.multisample import (BOTTOM_LEAK, LEFT_LEAK, PER_SAMPLE, PIXEL_ON_SAMPLES, SAMPLE_OFFSETS,
                                   SAMPLE_POSITIONS, SAMPLES, SINGLE)
+from .history import DEPTH_FAILED, DEPTH_OFF, DEPTH_PASSED, record_statements
 from .interface import check_template, component_name, user_name
 from .vertex_loop import uniform_loads
 
 STAGES = ("setup", "raster", "fragment", "output")   # the timed stages of this loop; "output" draws
 DRAW = "output"
+HISTORY = "history"   # draws, and records the fragments reaching the watched pixels (kernels/history.py)
+VARIANTS = STAGES + (HISTORY,)
 
 LOOP = check_template('''
 @parallel_kernel
@@ -252,10 +255,11 @@ QUAD_ROWS = check_template('''
                     high = max(last0 if first0 <= last0 else -1, last1 if first1 <= last1 else -1)
                     for qx in range(low & ~1, high + 1, 2):
 {lanes}
-                        if not (keep0 or keep1 or keep2 or keep3):
+                        if not ({lane_kept}0 or {lane_kept}1 or {lane_kept}2 or {lane_kept}3):
                             continue
 {stop_after_raster}
                         {results} = fragment_shader({shader_arguments})
+{record}
 {stop_after_fragment}
 {writes}
 ''')
@@ -316,6 +320,7 @@ SHADE_FRAGMENTS = check_template('''
 {coverage}
 {stop_after_raster}
 {call_shader}
+{record}
                         if not alive:
                             continue
 {stop_after_fragment}
@@ -411,10 +416,11 @@ def _input_loads(program, indent, primitive, lane=None):
     return loads, arguments
 
 
-def _quad_lanes(program, primitive, multisampling):
+def _quad_lanes(program, primitive, multisampling, history):
     """Each lane's position, depth, 1/w, varyings and inputs, and whether it is kept (covered and through the
     depth test; with multisampling, keep<lane>_samples says which samples); the shader's arguments, all lanes'
-    inputs then the uniforms."""
+    inputs then the uniforms. The history variant also says whether each lane is covered (covered<lane>; with
+    multisampling, covered<lane>_samples)."""
     pad = " " * 24
     lines, arguments = [], []
     for lane in range(4):
@@ -429,8 +435,15 @@ def _quad_lanes(program, primitive, multisampling):
                   f"{pad}{name}_inverse_w = evaluate(w_a0, w_dadx, w_dady, {at_x}, {at_y})",
                   f"{pad}{name}_w = one / {name}_inverse_w"]
         if multisampling == PER_SAMPLE:
+            if history:
+                lines += _sample_coverage(24, x, y, f"{name}_x", f"{name}_y", dy, f"covered{lane}_samples", False)
+                lines.append(f"{pad}covered{lane} = covered{lane}_samples != 0")
             lines += _sample_coverage(24, x, y, f"{name}_x", f"{name}_y", dy, f"keep{lane}_samples")
             lines.append(f"{pad}keep{lane} = keep{lane}_samples != 0")
+        elif history:
+            lines += [f"{pad}covered{lane} = first{dy} <= {x} <= last{dy}",
+                      f"{pad}keep{lane} = covered{lane} and (not depth_test or passes("
+                      f"depth_function, {name}_z24, depth[{y}, {_pixel_depth(multisampling, x)}]))"]
         else:
             lines.append(f"{pad}keep{lane} = first{dy} <= {x} <= last{dy} and (not depth_test or passes("
                          f"depth_function, {name}_z24, depth[{y}, {_pixel_depth(multisampling, x)}]))")
@@ -500,10 +513,11 @@ def _empty_rows(multisampling):
     return [f"                    {name} = 1, 0" for name in names]
 
 
-def _sample_coverage(indent, x, y, fx, fy, row, kept):
+def _sample_coverage(indent, x, y, fx, fy, row, kept, depth_tested=True):
     """With multisampling per sample: statements setting `kept` to the mask of pixel (x, y)'s samples covered,
-    inside the scissor as llvmpipe's planes let them (LEFT_LEAK, BOTTOM_LEAK) and through the depth test, and
-    <kept>_z24_<s> to each sample's Z24: z evaluated at the sample (notes/llvmpipe-msaa.md section 4)."""
+    inside the scissor as llvmpipe's planes let them (LEFT_LEAK, BOTTOM_LEAK) and (`depth_tested`) through the
+    depth test, and <kept>_z24_<s> to each sample's Z24: z evaluated at the sample (notes/llvmpipe-msaa.md
+    section 4)."""
     pad = " " * indent
     lines = [f"{pad}{kept} = " + " | ".join(f"in_span({x}, first{row}_sample{s}, last{row}_sample{s}, {1 << s})"
                                             for s in range(SAMPLES)),
@@ -517,22 +531,61 @@ def _sample_coverage(indent, x, y, fx, fy, row, kept):
                   f"{fy} + np.float32({float(offset_y)!r}))",
                   f"{pad}if polygon_offset:",
                   f"{pad}    {z} = {z} + z_offset",
-                  f"{pad}{z24} = to_z24({z}, depth_low, depth_high)",
-                  f"{pad}if depth_test and {kept} & {1 << s} and not passes(depth_function, {z24}, "
-                  f"depth[{y}, {SAMPLES} * ({x}) + {s}]):",
-                  f"{pad}    {kept} &= {~(1 << s) & 0xF}"]
+                  f"{pad}{z24} = to_z24({z}, depth_low, depth_high)"]
+        if depth_tested:
+            lines += [f"{pad}if depth_test and {kept} & {1 << s} and not passes(depth_function, {z24}, "
+                      f"depth[{y}, {SAMPLES} * ({x}) + {s}]):",
+                      f"{pad}    {kept} &= {~(1 << s) & 0xF}"]
     return lines
 
 
-def _fragment_coverage(multisampling):
-    """The row-by-row loop's test of fragment i (pixel px): covered, and through the depth test, or `continue`."""
+def _fragment_coverage(multisampling, history):
+    """The row-by-row loop's test of fragment i (pixel px): covered, and through the depth test, or `continue`.
+    The history variant goes on with a fragment that fails the depth test at a watched pixel, to record it, and
+    sets depth_passed (with multisampling, covered_samples too)."""
     pad = " " * 24
     if multisampling == PER_SAMPLE:
-        return [f"{pad}fx = np.float32(px)", *_sample_coverage(24, "px", "py", "fx", "fy", "", "kept_samples"),
-                f"{pad}if kept_samples == 0:", f"{pad}    continue"]
-    return [f"{pad}z24 = span_z24[i]",
-            f"{pad}if depth_test and not passes(depth_function, z24, depth[py, {_pixel_depth(multisampling, 'px')}]):",
-            f"{pad}    continue"]
+        lines = [f"{pad}fx = np.float32(px)"]
+        if history:
+            lines += [*_sample_coverage(24, "px", "py", "fx", "fy", "", "covered_samples", False),
+                      f"{pad}if covered_samples == 0:", f"{pad}    continue"]
+        lines += _sample_coverage(24, "px", "py", "fx", "fy", "", "kept_samples")
+        if not history:
+            return lines + [f"{pad}if kept_samples == 0:", f"{pad}    continue"]
+        return lines + [f"{pad}depth_passed = kept_samples != 0",
+                        f"{pad}if not depth_passed and watched_pixel(history_pixels, px, py) < 0:", f"{pad}    continue"]
+    passes_test = f"passes(depth_function, z24, depth[py, {_pixel_depth(multisampling, 'px')}])"
+    if not history:
+        return [f"{pad}z24 = span_z24[i]", f"{pad}if depth_test and not {passes_test}:", f"{pad}    continue"]
+    return [f"{pad}z24 = span_z24[i]", f"{pad}depth_passed = not depth_test or {passes_test}",
+            f"{pad}if not depth_passed and watched_pixel(history_pixels, px, py) < 0:", f"{pad}    continue"]
+
+
+def _record(program, multisampling, x, y, outputs, lane=None):
+    """The history variant's statements recording the fragment of pixel (x, y) (kernels/history.py) when it is
+    watched: the row-by-row loop's (lane None, then going on only if it passed the depth test) or quad lane
+    `lane`'s, if covered."""
+    depth_status = (f"({DEPTH_OFF} if not depth_test else {DEPTH_PASSED} if {{passed}} else {DEPTH_FAILED})")
+    n_components = len(program.interpolation_modes)
+    if lane is None:
+        passed, names, indent = "depth_passed", "", 24
+        z, z24, alive, value_kind = "z", "span_z24[i]", "alive", "value"
+    else:
+        passed, names, indent = f"keep{lane}", f"{lane}", 28
+        z, z24, alive, value_kind = f"lane{lane}_z", f"lane{lane}_z24", f"lane{lane}_alive", f"value{lane}"
+    if multisampling == PER_SAMPLE:
+        covered, kept = f"covered{names}_samples", f"keep{names}_samples" if lane is not None else "kept_samples"
+    elif multisampling == PIXEL_ON_SAMPLES:
+        covered, kept = str((1 << SAMPLES) - 1), f"({(1 << SAMPLES) - 1} if {passed} else 0)"
+    else:
+        covered, kept = "1", f"(1 if {passed} else 0)"
+    lines = record_statements(indent, x, y, outputs, len(program.fragment.colours),
+                              [component_name(value_kind, k) for k in range(n_components)], z=z, z24=z24,
+                              depth_status=depth_status.format(passed=passed), alive=alive, covered=covered,
+                              passed=kept)
+    if lane is None:
+        return lines + [f"{' ' * indent}if not depth_passed:", f"{' ' * indent}    continue"]
+    return [f"{' ' * 24}if covered{lane}:", *lines]
 
 
 def _writes(program, layout, multisampling, y, x, result, z24, kept, indent):
@@ -563,7 +616,8 @@ def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), pri
     (render_targets.RenderTarget each); `primitive`: TRIANGLES, POINTS (rows (v, v, v)) or LINES (rows
     (v0, v1, v1)); `multisampling`: raster.multisample's SINGLE, PER_SAMPLE (triangles only) or
     PIXEL_ON_SAMPLES."""
-    assert variant in STAGES, variant
+    assert variant in VARIANTS, variant
+    history = variant == HISTORY
     assert multisampling != PER_SAMPLE or primitive == TRIANGLES, "multisampled points and lines"
     shader = program.fragment
     code = _plane_code(program, primitive)
@@ -577,7 +631,7 @@ def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), pri
     planes = plane_template.format(plane_setup="\n".join(code["setup"]) or "                        pass",
                                    stop_after_setup=_stop(variant, "setup", "break", 20)).strip("\n")
     if quads:
-        lanes, arguments = _quad_lanes(program, primitive, multisampling)
+        lanes, arguments = _quad_lanes(program, primitive, multisampling, history)
         rows = QUAD_ROWS.format(
             planes=planes, lanes="\n".join(lanes), shader_arguments=", ".join(arguments),
             empty_rows="\n".join(_empty_rows(multisampling)),
@@ -585,6 +639,10 @@ def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), pri
             next_row_coverage="\n".join(_row_coverage(multisampling, span, "py + 1", 1, 24)),
             results=", ".join(f"lane{lane}_colour, lane{lane}_alive" for lane in range(4)),
             writes="\n".join(_quad_writes(program, layout, multisampling)),
+            lane_kept="covered" if history else "keep",
+            record="\n".join(line for lane in range(4) for line in _record(
+                program, multisampling, "qx + 1" if lane & 1 else "qx", "py + 1" if lane >> 1 else "py",
+                f"lane{lane}_colour", lane)) if history else "",
             setup_only_empty=" and planes_ready" if setup_only else "",
             stop_after_raster=_stop(variant, "raster", "continue", 24),
             stop_after_fragment=_stop(variant, "fragment", "continue", 24))
@@ -592,14 +650,15 @@ def generate(program, interface, variant=DRAW, quads=False, layout=(RGBA8,), pri
         inputs, arguments = _input_loads(program, 24, primitive)
         arguments += [user_name("uniform_value", i) for i in range(len(shader.uniforms))]
         by_span = (shader.straight_line and layout == (RGBA8,) and len(shader.colours) == 1  # packed RGBA8 spans
-                   and multisampling == SINGLE)
+                   and multisampling == SINGLE and not history)
         indent = 20 if by_span else 24
         call_shader = CALL_SHADER.format(
             varying_loads="\n".join(code["varying_loads"]) or "                        pass",
             input_loads="\n".join(inputs) or "                        pass",
             shader_arguments=", ".join(arguments)).strip("\n")
         shading = (SHADE_SPAN if by_span else SHADE_FRAGMENTS).format(
-            call_shader=call_shader, coverage="\n".join(_fragment_coverage(multisampling)),
+            call_shader=call_shader, coverage="\n".join(_fragment_coverage(multisampling, history)),
+            record="\n".join(_record(program, multisampling, "px", "py", "out_color")) if history else "",
             writes="\n".join(_writes(program, layout, multisampling, "py", "px", "out_color", "z24", "kept_samples", 24)),
             stop_after_raster=_stop(variant, "raster", "continue", indent),
             stop_after_fragment=_stop(variant, "fragment", "continue", indent)).strip("\n")

@@ -123,10 +123,11 @@ def vertex_kernel(program):
                            parameters)
 
 
-def fragment_kernel(program, layout):
+def fragment_kernel(program, layout, history=False):
     """run_fragment_stage: rasterizes the triangles (or points: rows (v, v, v); lines: rows (v0, v1, v1)) and runs
     the fragment stage (see fragment_loop), into colour attachments of the formats `layout`
-    (fragment.render_targets.RenderTarget each)."""
+    (fragment.render_targets.RenderTarget each). The pixel-history variant (`history`) also takes the watched
+    pixels, the arrays it records their fragments in (kernels/history.py) and each row's (primitive, instance)."""
     parameters = [Parameter("triangles", array(np.int32, 2), "triangles"),
                   Parameter("through_pipeline", array(np.bool_), "through_pipeline"),
                   Parameter("window", array(np.float32, 2), "window"),
@@ -158,6 +159,12 @@ def fragment_kernel(program, layout):
                    Parameter("depth_high", FLOAT, "state.depth_bounds[1]"),
                    Parameter("first_provoking", BOOL, "state.first_provoking"),
                    Parameter("n_threads", INT, "n_threads")]
-    return KernelInterface("run_fragment_stage", ["triangles", "through_pipeline", "window", "varyings", "point_sizes",
-                                                  "line_facing", "uniforms", "colors", "size", "depth", "state",
-                                                  "n_threads"], parameters)
+    callers = ["triangles", "through_pipeline", "window", "varyings", "point_sizes", "line_facing", "uniforms",
+               "colors", "size", "depth", "state", "n_threads"]
+    if history:
+        parameters += [Parameter("history_pixels", array(np.int32, 2), "history.pixels"),
+                       Parameter("history_records", array(np.float64, 3), "history.records"),
+                       Parameter("history_counts", array(np.int64), "history.counts"),
+                       Parameter("primitive_ids", array(np.int32, 2), "history.primitive_ids")]
+        callers.append("history")
+    return KernelInterface("run_fragment_stage", callers, parameters)
