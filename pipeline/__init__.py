@@ -4,12 +4,14 @@ llvmpipe. `pipeline.create_context()` returns a context whose API mirrors modern
 The package, by concern: api/ (the moderngl surface), geometry/, raster/, fragment/ (the stages),
 sampling/ (texture lookups), shading/ and glsl (the shader dialect), compiler/ and kernels/ (Python shaders to
 compiled stage loops),
-draw (one draw through the stages), state (the fixed-function state), tools/ (reference OpenGL, scenes,
-compare, fuzz)."""
+draw (one draw through the stages), state (the fixed-function state), history (pixel history), mesh (meshes
+from files), tools/ (reference OpenGL, scenes, compare, explain, fuzz)."""
 # the context and its errors
 from .api.context import Context, create_context
 from .api.errors import Error
 from .compiler.errors import ShaderCompileError
+# meshes from files (pipeline.mesh.load)
+from . import mesh
 # one Python source for both pipelines: its GLSL translation
 from .compiler.glsl_writer import glsl_source
 # moderngl's constants
