@@ -21,6 +21,7 @@ from .kernels.history import DEPTH_TEST_NAMES, FIELD, FIELDS, buffers, record_wi
 from .shading.types import component_type
 
 FIRST_CAPACITY = 16   # records per watched pixel and batch at first; a batch that needs more is drawn again
+FIRST_RECORDS_SIZE = 1 << 21   # floats: with many watched pixels, fewer records each at first
 
 
 class PixelHistory:
@@ -58,11 +59,11 @@ class DrawRecording:
         self.multisampled = bool(framebuffer.samples)
         self.n_outputs = len(program.fragment.colours)
         self.width = record_width(self.n_outputs, program.varying_width)
-        self.capacity = FIRST_CAPACITY
+        self.capacity = max(2, min(FIRST_CAPACITY, FIRST_RECORDS_SIZE // (len(history.pixels) * self.width or 1)))
 
     def buffers(self, primitive_ids):
         """The arrays for one batch (kernels.interface's history parameters)."""
-        return _Buffers(*buffers(self.history.pixels, self.capacity, self.width), primitive_ids)
+        return _Buffers(*buffers(self.history.pixels, self.framebuffer.size, self.capacity, self.width), primitive_ids)
 
     def collect(self, batch_buffers):
         """Take a batch's records; False, with the capacity raised, if some pixel had more than there was room
@@ -71,7 +72,8 @@ class DrawRecording:
         if most > self.capacity:
             self.capacity = most
             return False
-        for h, pixel in enumerate(self.history.pixels):
+        for h in np.flatnonzero(batch_buffers.counts):
+            pixel = self.history.pixels[h]
             for row in batch_buffers.records[h, :batch_buffers.counts[h]]:
                 self.history.fragments[pixel].append(self._fragment(row))
         return True
@@ -115,8 +117,8 @@ class DrawRecording:
 
 
 class _Buffers:
-    def __init__(self, pixels, records, counts, primitive_ids):
-        self.pixels, self.records, self.counts, self.primitive_ids = pixels, records, counts, primitive_ids
+    def __init__(self, index, records, counts, primitive_ids):
+        self.index, self.records, self.counts, self.primitive_ids = index, records, counts, primitive_ids
 
 
 def _typed(value, kind):

@@ -553,12 +553,12 @@ def _fragment_coverage(multisampling, history):
         if not history:
             return lines + [f"{pad}if kept_samples == 0:", f"{pad}    continue"]
         return lines + [f"{pad}depth_passed = kept_samples != 0",
-                        f"{pad}if not depth_passed and watched_pixel(history_pixels, px, py) < 0:", f"{pad}    continue"]
+                        f"{pad}if not depth_passed and watched_pixel(history_index, px, py) < 0:", f"{pad}    continue"]
     passes_test = f"passes(depth_function, z24, depth[py, {_pixel_depth(multisampling, 'px')}])"
     if not history:
         return [f"{pad}z24 = span_z24[i]", f"{pad}if depth_test and not {passes_test}:", f"{pad}    continue"]
     return [f"{pad}z24 = span_z24[i]", f"{pad}depth_passed = not depth_test or {passes_test}",
-            f"{pad}if not depth_passed and watched_pixel(history_pixels, px, py) < 0:", f"{pad}    continue"]
+            f"{pad}if not depth_passed and watched_pixel(history_index, px, py) < 0:", f"{pad}    continue"]
 
 
 def _record(program, multisampling, x, y, outputs, lane=None):

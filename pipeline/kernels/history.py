@@ -35,12 +35,9 @@ def record_width(n_outputs, n_components):
 
 
 @njit(cache=True, nogil=True)
-def watched_pixel(pixels, x, y):
-    """The index of pixel (x, y) among the watched `pixels` (P, 2), or -1."""
-    for h in range(pixels.shape[0]):
-        if pixels[h, 0] == x and pixels[h, 1] == y:
-            return h
-    return -1
+def watched_pixel(index, x, y):
+    """The index of pixel (x, y) among the watched ones: `index` (H, W) holds it, or -1 where none is."""
+    return index[y, x]
 
 
 def record_statements(indent, x, y, outputs, n_outputs, components, **fields):
@@ -53,7 +50,7 @@ def record_statements(indent, x, y, outputs, n_outputs, components, **fields):
         output = outputs if n_outputs == 1 else f"{outputs}[{j}]"
         values += [f"{output}.{c}" for c in "xyzw"]
     values += list(components)
-    lines = [f"{pad}watched = watched_pixel(history_pixels, {x}, {y})",
+    lines = [f"{pad}watched = watched_pixel(history_index, {x}, {y})",
              f"{pad}if watched >= 0:",
              f"{pad}    n_recorded = history_counts[watched]",
              f"{pad}    history_counts[watched] = n_recorded + 1",
@@ -62,7 +59,11 @@ def record_statements(indent, x, y, outputs, n_outputs, components, **fields):
     return lines
 
 
-def buffers(pixels, capacity, width):
-    """The history variant's three arrays for watching `pixels`: the pixels, the records, the counts."""
-    pixels = np.asarray(pixels, np.int32).reshape(-1, 2)
-    return pixels, np.zeros((len(pixels), capacity, width), np.float64), np.zeros(len(pixels), np.int64)
+def buffers(pixels, size, capacity, width):
+    """The history variant's three arrays for watching `pixels` in a framebuffer of `size`: the index of each
+    pixel (-1 where none is watched), the records, the counts."""
+    index = np.full((size[1], size[0]), -1, np.int32)
+    for h, (x, y) in enumerate(pixels):
+        if 0 <= x < size[0] and 0 <= y < size[1]:
+            index[y, x] = h
+    return index, np.zeros((len(pixels), capacity, width), np.float64), np.zeros(len(pixels), np.int64)

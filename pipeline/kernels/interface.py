@@ -162,7 +162,7 @@ def fragment_kernel(program, layout, history=False):
     callers = ["triangles", "through_pipeline", "window", "varyings", "point_sizes", "line_facing", "uniforms",
                "colors", "size", "depth", "state", "n_threads"]
     if history:
-        parameters += [Parameter("history_pixels", array(np.int32, 2), "history.pixels"),
+        parameters += [Parameter("history_index", array(np.int32, 2), "history.index"),
                        Parameter("history_records", array(np.float64, 3), "history.records"),
                        Parameter("history_counts", array(np.int64), "history.counts"),
                        Parameter("primitive_ids", array(np.int32, 2), "history.primitive_ids")]
