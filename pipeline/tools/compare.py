@@ -129,8 +129,31 @@ def _save_png(arr: np.ndarray, path: Path) -> None:
     Image.fromarray(np.ascontiguousarray(np.flipud(arr)), mode).save(path)
 
 
+LEGEND_HEIGHT = 18
+LEGEND_WIDTH = 300
+
+
+def with_legend(heatmap: np.ndarray) -> np.ndarray:
+    """The heatmap (bottom row first) upright, above a strip saying what its colours mean: a swatch per
+    difference 1, 4, 16, 64, 255 of the ramp, and magenta for coverage; uint8 (H + LEGEND_HEIGHT, max(W,
+    LEGEND_WIDTH), 3), top row first."""
+    from PIL import Image, ImageDraw
+
+    height, width = heatmap.shape[:2]
+    canvas = Image.new("RGB", (max(width, LEGEND_WIDTH), height + LEGEND_HEIGHT), (0, 0, 0))
+    canvas.paste(Image.fromarray(np.ascontiguousarray(np.flipud(heatmap)), "RGB"), (0, 0))
+    draw = ImageDraw.Draw(canvas)
+    x, top = 2, height + 3
+    for label, colour in [(str(d), tuple(int(c) for c in _RAMP_COLOURS[k])) for k, d in enumerate((1, 4, 16, 64, 255))] \
+            + [("coverage", COVERAGE_COLOUR)]:
+        draw.rectangle([x, top, x + 11, top + 11], fill=colour)
+        draw.text((x + 14, top), label, fill=(255, 255, 255))
+        x += 14 + 7 * len(label) + 8
+    return np.asarray(canvas)
+
+
 def write_pngs(name: str, emulator, reference, out_dir, background=(0, 0, 0, 0)) -> dict:
-    """Write NAME_emulator.png, NAME_opengl.png, NAME_diff.png (upright)."""
+    """Write NAME_emulator.png, NAME_opengl.png, NAME_diff.png (upright; the heatmap above its legend)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = {
@@ -140,7 +163,9 @@ def write_pngs(name: str, emulator, reference, out_dir, background=(0, 0, 0, 0))
     }
     _save_png(np.asarray(emulator), paths["emulator"])
     _save_png(np.asarray(reference), paths["opengl"])
-    _save_png(diff_image(emulator, reference, background), paths["diff"])
+    from PIL import Image
+
+    Image.fromarray(with_legend(diff_image(emulator, reference, background)), "RGB").save(paths["diff"])
     return {k: str(v) for k, v in paths.items()}
 
 
@@ -197,9 +222,18 @@ def _describe(exc: BaseException) -> str:
 def _run_one(args) -> int:
     try:
         report = compare_scene(args.scene, args.out)
+        if args.explain and not report["identical"]:
+            from pipeline.tools import mismatch
+            report["explain"] = mismatch.explain_scene(args.scene, args.out)
     except Exception as exc:
         return _error(_describe(exc), exc, args.traceback)
-    print(json.dumps(report) if args.json else format_report(report))
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(format_report(report))
+        if "explain" in report:
+            from pipeline.tools import mismatch
+            print(mismatch.format_summary(report["explain"]))
     return 0 if report["identical"] else 1
 
 
@@ -247,6 +281,9 @@ def configure_parser(p) -> None:
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
                    help=f"where the PNGs go (default {DEFAULT_OUT}/)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    p.add_argument("--explain", action="store_true",
+                   help="classify each differing pixel and find where colour differences start "
+                        "(pipeline/tools/mismatch.py; writes OUT/SCENE_explain.json)")
     p.add_argument("--traceback", action="store_true", help="print the full traceback of errors")
 
 

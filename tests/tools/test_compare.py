@@ -141,7 +141,7 @@ def test_cli_identical(moderngl_as_emulator, tmp_path, capsys):
     assert (png[-10:-4, 14:18] == (255, 0, 0, 255)).all()  # GL rows 4..9
     assert not png[-1].any()  # the triangle starts above GL row 1
     diff = np.asarray(Image.open(tmp_path / "_cli_smoke_diff.png"))
-    assert diff.shape == (32, 32, 3) and not diff.any()
+    assert diff.shape == (32 + compare.LEGEND_HEIGHT, compare.LEGEND_WIDTH, 3) and not diff[:32].any()
 
 
 @pytest.mark.gl
@@ -164,6 +164,7 @@ def test_cli_different_exits_1(monkeypatch, tmp_path, capsys):
     assert r["max_diff_at"] == {"x": 2, "y": 1, "emulator": [0, 3, 0, 255], "reference": [0, 0, 0, 0]}
     d = np.asarray(Image.open(tmp_path / "_cli_smoke_diff.png"))
     assert tuple(d[3 - 1 - 1, 2]) == (255, 0, 255)  # flipped: GL row 1 of 3 is image row 1
+    assert (d[3:, :, :] == (255, 0, 255)).all(axis=2).sum() == 12 * 12   # the legend's coverage swatch
 
 
 @pytest.mark.gl
