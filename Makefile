@@ -4,6 +4,8 @@
 #   1. Debian packages (only those missing; `apt-get update` only if needed):
 #        libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri   -> headless EGL + llvmpipe
 #        libgomp1                                      -> OpenMP for Numba's parallel loops
+#        libglx-mesa0 xvfb xauth                       -> the viewer's window (GLX), and a virtual X
+#                                                         display (xvfb-run) for its test
 #        python3 python3-venv                          -> only to create .venv
 #   2. .venv (python3 -m venv) if missing; `pip install -r requirements.txt` and the project itself
 #      (editable, so `.venv/bin/python my_scene.py` imports pipeline from any folder) whenever
@@ -26,7 +28,9 @@ PYTEST_ARGS ?=
 #   libgl1          libGL.so.1 (glvnd), which glcontext loads GL entry points from
 #   libgl1-mesa-dri swrast_dri.so, i.e. llvmpipe
 #   libgomp1        OpenMP, Numba's threading layer for the parallel raster loop
-APT_PACKAGES := libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgomp1
+#   libglx-mesa0    Mesa's GLX vendor library: the viewer's glfw window (python -m pipeline view)
+#   xvfb xauth      xvfb-run: the virtual X display the viewer's test draws its window on
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgomp1 libglx-mesa0 xvfb xauth
 
 # Compiled Numba kernels go here (`make clean` removes it).
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.cache/numba

@@ -20,6 +20,7 @@ SUBCOMMANDS = {
     "fuzz-expressions": ("pipeline.tools.expression_fuzz", "random expressions on both pipelines and in debug mode, bit for bit"),
     "fuzz-textures": ("pipeline.tools.texture_fuzz", "random textures, states and lookups on both pipelines and in debug mode, bit for bit"),
     "fuzz-states": ("pipeline.tools.state_fuzz", "random framebuffers of mixed formats and fixed-function state on both, shrinking any that differ"),
+    "view": ("pipeline.tools.viewer", "a window with both pipelines' images and their difference, redrawn as the scene is edited"),
     "glsl": ("pipeline.tools.translate", "print the GLSL translation of a pair of Python shaders"),
 }
 
