@@ -7,10 +7,19 @@ framebuffer too), culling and winding, depth functions and mask, clears, and smo
 noperspective varyings. It is drawn by the emulator and by moderngl, and the colour and depth buffers
 compared byte for byte. A case that differs is shrunk to a minimal one and written as a scene file that
 `python -m pipeline compare` accepts.
+
+Case i of seed S is made from the generator seeded [S, i] alone, so a campaign can be split any way:
+`--jobs N` runs its cases in N local worker processes (each with its own emulator and OpenGL context),
+`--scheduler ADDRESS` on a Dask distributed cluster (each worker process likewise); the chunks' results are
+put back in case order, so the cases, the verdicts and the shrunk failures are the same however the cases
+were split.
 """
 from __future__ import annotations
 
+import hashlib
 import json
+import os
+import sys
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -307,34 +316,123 @@ def write_scene(case, kind, where, path):
 
 # ---------------------------------------------------------------- command line
 
-def fuzz(cases, seed, out_dir=None, progress=True, shrink_budget=400):
-    """Run `cases` cases from `seed`; returns {kind: [(case index, minimal case, description)]}."""
-    from tqdm import tqdm
-    renderers = Renderers()
-    found = {}
-    for index in tqdm(range(cases), desc="fuzz", unit="case", disable=not progress):
+CHUNK = 20   # cases per task handed to a worker
+
+
+@dataclass
+class Outcome:
+    """One case's result: its verdict (classify's kind, or None), a digest of the emulator's colour and depth
+    bytes (the same whoever drew it), and for a differing case the shrunk case and where it differs."""
+    index: int
+    kind: str | None
+    digest: str
+    minimal: str | None = None     # Case.to_json()
+    where: str | None = None
+
+
+_worker_renderers = None   # each worker process's own Renderers, made by its first chunk
+
+
+def run_chunk(seed, indices, shrink_budget=400):
+    """Draw (and shrink) the cases `indices` of `seed` in this process: a list of Outcome."""
+    global _worker_renderers
+    if _worker_renderers is None:
+        _worker_renderers = Renderers()
+    renderers, outcomes = _worker_renderers, []
+    for index in indices:
         case = random_case(np.random.default_rng([seed, index]))
-        kind = classify(*renderers.draw(case))
-        if kind is None:
+        emulated, expected = renderers.draw(case)
+        kind = classify(emulated, expected)
+        digest = hashlib.sha1(emulated[0].tobytes() + emulated[1].tobytes()).hexdigest()
+        outcome = Outcome(index, kind, digest)
+        if kind is not None:
+            minimal = shrink(case, renderers, kind, shrink_budget)
+            outcome.minimal, outcome.where = minimal.to_json(), describe_difference(*renderers.draw(minimal))
+        outcomes.append(outcome)
+    return outcomes
+
+
+def _chunks(cases):
+    return [list(range(start, min(start + CHUNK, cases))) for start in range(0, cases, CHUNK)]
+
+
+def _in_this_process(seed, chunks, shrink_budget, advance):
+    for chunk in chunks:
+        yield run_chunk(seed, chunk, shrink_budget)
+        advance(len(chunk))
+
+
+def _in_processes(seed, chunks, shrink_budget, advance, jobs):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    # spawned, not forked: a fork would copy this process's OpenGL context and Numba's thread pools; the
+    # emulator's threads shared among the workers, so that together they use the cores once
+    threads = max(1, (os.cpu_count() or 1) // jobs)
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"), initializer=_use_threads,
+                             initargs=(threads,)) as pool:
+        futures = {pool.submit(run_chunk, seed, chunk, shrink_budget): len(chunk) for chunk in chunks}
+        for future in as_completed(futures):
+            yield future.result()
+            advance(futures[future])
+
+
+def _use_threads(count):
+    import numba
+    numba.set_num_threads(min(count, numba.config.NUMBA_NUM_THREADS))
+
+
+def _on_cluster(seed, chunks, shrink_budget, advance, scheduler):
+    from distributed import Client, as_completed
+    with Client(scheduler) as client:
+        futures = client.map(run_chunk, [seed] * len(chunks), chunks, [shrink_budget] * len(chunks), pure=False)
+        sizes = {future.key: len(chunk) for future, chunk in zip(futures, chunks)}
+        for future in as_completed(futures):
+            yield future.result()
+            advance(sizes[future.key])
+
+
+def fuzz(cases, seed, out_dir=None, progress=True, shrink_budget=400, jobs=1, scheduler=None):
+    """Run `cases` cases from `seed` here, in `jobs` local processes, or on the Dask cluster at `scheduler`;
+    returns (found: {kind: [(case index, minimal case, description)]}, the Outcome of every case in order)."""
+    from tqdm import tqdm
+    chunks = _chunks(cases)
+    with tqdm(total=cases, desc="fuzz", unit="case", disable=not progress) as bar:
+        if scheduler is not None:
+            results = _on_cluster(seed, chunks, shrink_budget, bar.update, scheduler)
+        elif jobs > 1:
+            results = _in_processes(seed, chunks, shrink_budget, bar.update, jobs)
+        else:
+            results = _in_this_process(seed, chunks, shrink_budget, bar.update)
+        outcomes = sorted((o for chunk in results for o in chunk), key=lambda o: o.index)
+    found = {}
+    for outcome in outcomes:
+        if outcome.kind is None:
             continue
-        minimal = shrink(case, renderers, kind, shrink_budget)
-        where = describe_difference(*renderers.draw(minimal))
-        found.setdefault(kind, []).append((index, minimal, where))
+        minimal = Case.from_json(outcome.minimal)
+        found.setdefault(outcome.kind, []).append((outcome.index, minimal, outcome.where))
         if out_dir is not None:
             out_dir.mkdir(parents=True, exist_ok=True)
-            write_scene(minimal, kind, where, out_dir / f"fuzz_{seed}_{index}.py")
-    return found
+            write_scene(minimal, outcome.kind, outcome.where, out_dir / f"fuzz_{seed}_{outcome.index}.py")
+    return found, outcomes
 
 
 def configure_parser(p):
     p.add_argument("--cases", type=int, default=1000, help="number of random scenes (default 1000)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first case (default 0)")
     p.add_argument("--out", default="fuzz_output", help="where minimal failing scenes go (default fuzz_output/)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="local worker processes, each with its own OpenGL context (default 1: this process)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a Dask distributed scheduler (tcp://host:8786): its workers draw the cases")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def run(args):
-    found = fuzz(args.cases, args.seed, Path(args.out), progress=not args.no_progress)
+    if args.jobs < 1:
+        print("pipeline fuzz: error: --jobs must be at least 1", file=sys.stderr)
+        return 2
+    found, _ = fuzz(args.cases, args.seed, Path(args.out), progress=not args.no_progress, jobs=args.jobs,
+                    scheduler=args.scheduler)
     differing = sum(len(v) for v in found.values())
     print(f"{args.cases} cases from seed {args.seed}: {args.cases - differing} identical, {differing} differ")
     for kind, items in sorted(found.items()):

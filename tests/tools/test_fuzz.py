@@ -1,5 +1,6 @@
 """The differential fuzzer: a seeded few hundred random scenes agree byte for byte (colour and depth) with
-llvmpipe on every run; the shrinker and the scene writer work (checked on a planted difference)."""
+llvmpipe on every run; the shrinker and the scene writer work (checked on a planted difference); a campaign
+split over worker processes or a Dask cluster draws the same cases with the same verdicts."""
 import numpy as np
 import pytest
 
@@ -70,3 +71,35 @@ def test_written_scene_draws_like_the_case(renderers, tmp_path):
     emulated, expected = render_both(load_scene(path))
     assert np.array_equal(emulated, renderers.draw(case)[0][0])
     assert np.array_equal(emulated, expected)
+
+
+def _digest_drawn_here(seed, index):
+    import hashlib
+    import pipeline
+    case = fuzz.random_case(np.random.default_rng([seed, index]))
+    colour, depth = fuzz.read_buffers(fuzz.render_case(pipeline.create_context(), case), case.size)
+    return hashlib.sha1(colour.tobytes() + depth.tobytes()).hexdigest()
+
+
+@pytest.mark.gl
+def test_a_campaign_split_over_processes_draws_the_same_cases_with_the_same_verdicts():
+    here = fuzz.fuzz(45, 21, progress=False)[1]
+    split = fuzz.fuzz(45, 21, progress=False, jobs=2)[1]
+    assert split == here and [o.index for o in split] == list(range(45))   # three chunks, in case order
+    assert all(o.kind is None for o in split)
+    assert [split[i].digest for i in (0, 44)] == [_digest_drawn_here(21, i) for i in (0, 44)]
+
+
+@pytest.mark.gl
+def test_a_campaign_on_a_dask_cluster_draws_the_same_cases_with_the_same_verdicts():
+    from distributed import LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        on_cluster = fuzz.fuzz(25, 22, progress=False, scheduler=cluster.scheduler_address)[1]
+    assert on_cluster == fuzz.fuzz(25, 22, progress=False)[1]
+    assert on_cluster[7].digest == _digest_drawn_here(22, 7)
+
+
+def test_fuzz_refuses_no_jobs(capsys):
+    from pipeline.__main__ import main
+    assert main(["fuzz", "--cases", "1", "--jobs", "0"]) == 2
+    assert "--jobs must be at least 1" in capsys.readouterr().err
