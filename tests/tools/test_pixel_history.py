@@ -180,6 +180,28 @@ def test_shaders_run_in_quads_are_recorded_per_lane():
         assert f["inputs"]["v_u"] == [np.float32(-1 + (pixel[0] + 0.5) / 4)]
 
 
+def test_shaders_run_in_quads_into_a_multisampled_framebuffer_say_which_samples_they_cover():
+    ctx = pipeline.create_context(history=[(4, 3), (2, 2)])
+    program = ctx.program(vertex_shader=slope_vertex, fragment_shader=slope_fragment)
+    left = [(x if x < 0 else 0.125, y, 0, 1, 0, 0) for x, y in QUAD]     # the edge at x = 4.5, as above
+    draw_layers(ctx, [left], samples=4, program=program)
+    (edge,), (inside,) = ctx.pixel_history(4, 3), ctx.pixel_history(2, 2)
+    assert edge["samples"]["covered"] == [0, 2] and inside["samples"]["covered"] == [0, 1, 2, 3]
+    assert inside["color"][:2] == [0.25, 0.0]
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("name", ["antialiasing", "wireframe", "points"])
+def test_scenes_drawn_while_recording_are_drawn_as_opengl_draws_them(name, monkeypatch):
+    """Multisampling, quads and sampler2DMS; wireframe lines; points: with a grid of pixels watched."""
+    from pipeline.tools import scene
+    module = scene.load_scene(SCENES / f"{name}.py")
+    watched = [(x, y) for x in range(0, 512, 7) for y in range(0, 512, 11)]
+    monkeypatch.setattr(scene, "_emulator_context", lambda: pipeline.create_context(history=watched))
+    emulated, expected = scene.render_both(module)
+    assert np.array_equal(emulated, expected)
+
+
 def test_history_in_debug_mode_records_the_same():
     records = []
     for debug in (False, True):
