@@ -141,7 +141,7 @@ def compile_program(program, debug=False, variant=fragment_loop.DRAW, layout=(RG
                     multisampling=SINGLE):
     """The program's stage loops: compiled and cached, or (debug) plain Python running the shaders as
     written, so that a debugger can step through them. `variant` picks a stage-timing variant of the
-    fragment loop (kernels.fragment_loop.STAGES); `layout` the formats of the colour attachments it writes
+    fragment loop (kernels.fragment_loop.STAGES) or its pixel-history one (HISTORY); `layout` the formats of the colour attachments it writes
     (fragment.render_targets.RenderTarget each), `primitive` what it draws (TRIANGLES, POINTS or LINES) and
     `multisampling` how (raster.multisample): all part of the loop's key."""
     vertex_types, fragment_types = (typecheck.check(program.vertex, debug),

@@ -23,6 +23,8 @@ declared in kernels.interface.
 Stage timing is a variant of the loop, chosen when it is generated (`STAGES`): the variant for a stage
 stops after it (setup: plane equations only; raster: coverage, interpolation and, for fragment-by-fragment
 shading, the depth test; fragment: the shader, without writes). The drawing variant has no such code.
+Pixel history is a variant too (`HISTORY`): it shades fragment by fragment (or in quads), runs the shader for
+fragments of watched pixels that fail the depth test as well, and records each one (kernels/history.py).
 """
 from ..shading.qualifiers import FLAT, NOPERSPECTIVE, SMOOTH
 from ..shading.types import component_type
@@ -568,13 +570,13 @@ def _record(program, multisampling, x, y, outputs, lane=None):
     depth_status = (f"({DEPTH_OFF} if not depth_test else {DEPTH_PASSED} if {{passed}} else {DEPTH_FAILED})")
     n_components = len(program.interpolation_modes)
     if lane is None:
-        passed, names, indent = "depth_passed", "", 24
+        passed, indent, covered_samples, kept_samples = "depth_passed", 24, "covered_samples", "kept_samples"
         z, z24, alive, value_kind = "z", "span_z24[i]", "alive", "value"
     else:
-        passed, names, indent = f"keep{lane}", f"{lane}", 28
+        passed, indent, covered_samples, kept_samples = f"keep{lane}", 28, f"covered{lane}_samples", f"keep{lane}_samples"
         z, z24, alive, value_kind = f"lane{lane}_z", f"lane{lane}_z24", f"lane{lane}_alive", f"value{lane}"
     if multisampling == PER_SAMPLE:
-        covered, kept = f"covered{names}_samples", f"keep{names}_samples" if lane is not None else "kept_samples"
+        covered, kept = covered_samples, kept_samples
     elif multisampling == PIXEL_ON_SAMPLES:
         covered, kept = str((1 << SAMPLES) - 1), f"({(1 << SAMPLES) - 1} if {passed} else 0)"
     else:

@@ -188,33 +188,38 @@ def _find_stages(module, colour_pixels):
     wanted = sorted({(name, c) for p in colour_pixels if p["_winner"] is not None
                      for name, values in p["_winner"]["inputs"].items() for c in range(len(values))})
     draws = {p["_winner"]["draw"] for p in colour_pixels if p["_winner"] is not None}
-    opengl_bits = {}
-    for name, component in wanted:
-        image = _draw_input_bits(module, draws, name, component)
-        opengl_bits[(name, component)] = image
+    opengl_bits = {(name, component): _draw_input_bits(module, draws, name, component) for name, component in wanted}
     for p in colour_pixels:
         winner = p["_winner"]
         if winner is None:
             continue
-        x, y = p["x"], p["y"]
-        for name, values in winner["inputs"].items():
-            for c, value in enumerate(values):
-                image = opengl_bits[(name, c)]
-                if image is None:
-                    continue
-                theirs = int(image[y, x, 0]) | int(image[y, x, 1]) << 8 | int(image[y, x, 2]) << 16 | \
-                    int(image[y, x, 3]) << 24
-                ours = int(np.float32(value).view(np.uint32)) if isinstance(value, float) else int(value) & 0xFFFFFFFF
-                if ours != theirs:
-                    field = name + ("." + "xyzw"[c] if len(values) > 1 and len(values) <= 4 else
-                                    f"[{c}]" if len(values) > 1 else "")
-                    p["stage"] = (f"inputs differ: {field} by {_ulps(ours, theirs, isinstance(value, float))} "
-                                  f"(emulator {ours:#010x}, OpenGL {theirs:#010x})")
-                    break
-            if "stage" in p:
-                break
-        else:
-            p["stage"] = "inputs identical: the fragment shader's arithmetic differs"
+        p["stage"] = _first_difference(winner, opengl_bits, p["x"], p["y"])
+
+
+def _first_difference(winner, opengl_bits, x, y):
+    """The stage verdict of pixel (x, y): the first of the winner's input components whose bits differ from
+    OpenGL's, or that all of them (those OpenGL's shader has) are identical."""
+    compared = total = 0
+    for name, values in winner["inputs"].items():
+        for c, value in enumerate(values):
+            total += 1
+            image = opengl_bits[(name, c)]
+            if image is None:       # no program of the draws concerned has this input on OpenGL
+                continue
+            compared += 1
+            theirs = int(image[y, x, 0]) | int(image[y, x, 1]) << 8 | int(image[y, x, 2]) << 16 | \
+                int(image[y, x, 3]) << 24
+            ours = int(np.float32(value).view(np.uint32)) if isinstance(value, float) else int(value) & 0xFFFFFFFF
+            if ours != theirs:
+                field = name + ("." + "xyzw"[c] if 1 < len(values) <= 4 else f"[{c}]" if len(values) > 1 else "")
+                return (f"inputs differ: {field} by {_ulps(ours, theirs, isinstance(value, float))} "
+                        f"(emulator {ours:#010x}, OpenGL {theirs:#010x})")
+    if total == 0:
+        return "inputs identical: the fragment shader's arithmetic differs (it has no inputs)"
+    if compared == 0:
+        return "not checked: OpenGL's fragment shader has none of the inputs the emulator's received"
+    unseen = "" if compared == total else f" ({total - compared} of {total} components not on OpenGL)"
+    return f"inputs identical: the fragment shader's arithmetic differs{unseen}"
 
 
 def _ulps(a, b, is_float):
