@@ -63,9 +63,11 @@ class SceneImages:
 
     def update(self, wait=False):
         """Start drawing again if the files changed; take a finished draw (`wait`: wait for it)."""
-        if self.drawing is None and self.changed():
-            self.drawing = self.worker.submit(self.draw)
-            self.history = (None, None)
+        if self.drawing is None:
+            edited = self.changed()
+            if edited:
+                self.drawing = self.worker.submit(self.draw, edited)
+                self.history = (None, None)
         if self.drawing is not None and (wait or self.drawing.done()):
             self.drawing.result()
             self.drawing = None
@@ -88,20 +90,19 @@ class SceneImages:
         return files
 
     def changed(self):
+        """The watched files changed (or new, or gone) since the last call: all of them at the first."""
         stamps = {}
         for file in self._files():
             try:
                 stamps[file] = file.stat().st_mtime_ns
             except OSError:
                 pass
-        if stamps == self.stamps:
-            return False
-        self.stamps = stamps
-        return True
+        before, self.stamps = self.stamps or {}, stamps
+        return {file for file in stamps.keys() | before.keys() if stamps.get(file) != before.get(file)}
 
-    def draw(self):
-        """Draw both sides again (modules under the watched folders reloaded); on failure keep the last images
-        and set `error`."""
+    def draw(self, edited=()):
+        """Draw both sides again, the imported modules among the `edited` files imported anew; on failure keep
+        the last images and set `error`."""
         import gc
         import importlib
 
@@ -111,8 +112,7 @@ class SceneImages:
         try:
             for name, module in list(sys.modules.items()):   # edited helpers and shaders are imported anew
                 file = getattr(module, "__file__", None)
-                if file and any(Path(file).resolve().parent == folder for folder in self.watched_folders) \
-                        and Path(file).resolve() != self.path and not name.startswith("_scene_"):
+                if file and Path(file).resolve() in edited and not name.startswith("_scene_"):
                     importlib.reload(module)
             module = scene.load_scene(self.path, reload=True)
             background = scene.background_of(module)

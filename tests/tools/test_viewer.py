@@ -48,7 +48,7 @@ def test_an_edited_scene_is_drawn_again(tmp_path, monkeypatch):
         shutil.copy(ARITHMETIC.parent / name, tmp_path / name)
     images = viewer.SceneImages(tmp_path / "arithmetic.py")
     drawn = []
-    monkeypatch.setattr(viewer.SceneImages, "draw", lambda self: drawn.append(self.path.read_text()))
+    monkeypatch.setattr(viewer.SceneImages, "draw", lambda self, edited: drawn.append((self.path.read_text(), edited)))
     images.update(wait=True)
     images.update(wait=True)
     assert len(drawn) == 1                     # nothing changed: not drawn again
@@ -56,7 +56,8 @@ def test_an_edited_scene_is_drawn_again(tmp_path, monkeypatch):
     (tmp_path / "arithmetic.py").write_text(source)
     os.utime(tmp_path / "arithmetic.py", ns=(0, 10**18))
     images.update(wait=True)
-    assert len(drawn) == 2 and "v_shade * 0.75" in drawn[1]
+    assert len(drawn) == 2 and "v_shade * 0.75" in drawn[1][0]
+    assert drawn[1][1] == {(tmp_path / "arithmetic.py").resolve()}   # only the edited file is imported anew
     images.worker.shutdown()
 
 
