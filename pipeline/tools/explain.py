@@ -27,19 +27,24 @@ import pipeline
 from pipeline.tools.scene import framebuffer_to_array, load_scene
 
 
+def drawn_recording(scene, pixels):
+    """The scene module drawn on an emulator context recording `pixels`: (the context, what render returned,
+    the framebuffer it returned or None for an image)."""
+    ctx = pipeline.create_context(history=pixels)
+    result = scene.render(ctx)
+    return ctx, result, result if hasattr(result, "read") else None
+
+
 def explain_pixel(scene_path, x, y, every_framebuffer=False):
     """The JSON-able report of pixel (x, y): {"pixel", "final", "fragments", "other_fragments"} (the count of
     fragments drawn into other framebuffers and left out, 0 with every_framebuffer)."""
-    scene = load_scene(scene_path)
-    ctx = pipeline.create_context(history=[(x, y)])
-    result = scene.render(ctx)
+    ctx, result, framebuffer = drawn_recording(load_scene(scene_path), [(x, y)])
     image = framebuffer_to_array(result)
     height, width = image.shape[:2]
     if not (0 <= x < width and 0 <= y < height):
         raise ValueError(f"pixel ({x}, {y}) is outside the scene's {width}x{height} image")
     everything = ctx.pixel_history(x, y)
-    shown = everything if every_framebuffer or not hasattr(result, "read") else \
-        ctx.pixel_history(x, y, framebuffer=result)
+    shown = everything if every_framebuffer or framebuffer is None else ctx.pixel_history(x, y, framebuffer)
     fragments = [{key: value for key, value in f.items() if key != "framebuffer"} for f in shown]
     return {"pixel": [x, y], "final": [int(v) for v in image[y, x]], "fragments": fragments,
             "other_fragments": len(everything) - len(shown)}

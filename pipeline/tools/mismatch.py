@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-import pipeline
+from pipeline.tools import explain
 from pipeline.tools import scene as scenes
 
 MAX_EXPLAINED = 2000   # pixels explained one by one; beyond, an evenly spaced subset of them
@@ -92,9 +92,7 @@ def explain_scene(path, out_dir):
 def _emulator_history(module, watched):
     """The scene drawn on the emulator recording `watched`: (fragments of (x, y) into the scene's framebuffer,
     that framebuffer or None)."""
-    ctx = pipeline.create_context(history=watched)
-    result = module.render(ctx)
-    framebuffer = result if hasattr(result, "read") else None
+    ctx, _, framebuffer = explain.drawn_recording(module, watched)
     watched = set(watched)
     return (lambda x, y: ctx.pixel_history(x, y, framebuffer) if (x, y) in watched else []), framebuffer
 
