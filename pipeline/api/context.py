@@ -71,6 +71,7 @@ class Context(StrictAttributes):
         self._depth_clamp_range = None
         self._blend_func = constants.DEFAULT_BLENDING * 2              # moderngl sets it at creation (moderngl.cpp)
         self._blend_equation = (constants.FUNC_ADD,) * 2
+        self._blend_states = {}   # (blend_func, blend_equation) -> the kernels' blend state, made once each
         self._point_size = 1.0
         self._line_width = 1.0
         self._multisample, self._patch_vertices = True, 3
@@ -478,6 +479,13 @@ class Context(StrictAttributes):
         pass
 
     # -- drawing
+    def _blend_state(self):
+        key = (self._blend_func, self._blend_equation)
+        state = self._blend_states.get(key)
+        if state is None:
+            state = self._blend_states[key] = blending.blend_state(*key)
+        return state
+
     def pixel_history(self, x, y, framebuffer=None):
         """The fragments that reached pixel (x, y) (GL window coordinates) in draw order, as dicts
         (pipeline/history.py); with `framebuffer`, only those of draws into it. The context must have been made
@@ -547,7 +555,7 @@ class Context(StrictAttributes):
             wireframe=wireframe,
             wireframe_offset=wireframe and self._polygon_offset != (0.0, 0.0),
             blending=bool(self._flags & BLEND) and bool(fbo.color_attachments),
-            blend_state=blending.blend_state(self._blend_func, self._blend_equation),
+            blend_state=self._blend_state(),
             multisampling=multisampling)
         depth = fbo.depth_attachment.array.reshape(fbo.height, -1) if has_depth else np.zeros((1, 1), np.uint32)
         layout = fbo.layout
