@@ -248,3 +248,14 @@ def test_explain_prints_a_table_and_refuses_a_pixel_outside_the_image():
     assert "final bytes" in result.stdout
     outside = _explain(SCENES / "demo.py", 400, 0)
     assert outside.returncode == 2 and "outside the scene's 256x192 image" in outside.stderr
+
+
+def test_barycentrics_of_the_pixel_centre_are_worked_out_in_screen_space_and_with_perspective():
+    from pipeline.tools.explain import barycentrics
+    flat = [[0, 0, 0.5, 1.0], [4, 0, 0.5, 1.0], [0, 4, 0.5, 1.0]]
+    assert barycentrics(flat, 0, 0) == ((0.75, 0.125, 0.125), (0.75, 0.125, 0.125))   # centre (0.5, 0.5)
+    deep = [[0, 0, 0.5, 1.0], [4, 0, 0.5, 2.0], [0, 4, 0.5, 1.0]]                        # 1/w weights 1, 2, 1
+    screen, perspective = barycentrics(deep, 0, 0)
+    assert screen == (0.75, 0.125, 0.125)
+    assert perspective == pytest.approx((0.75 / 1.125, 0.25 / 1.125, 0.125 / 1.125))
+    assert barycentrics([[1, 1, 0, 1]] * 3, 1, 1) is None                                  # a point
