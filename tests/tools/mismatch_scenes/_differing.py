@@ -3,6 +3,7 @@ whose Python and GLSL sides differ on purpose (each scene says how), so that `co
 differences whose cause is known."""
 import numpy as np
 
+from pipeline.glsl import *
 from pipeline.tools.scene import program_pair
 
 SIZE = (16, 16)
@@ -25,6 +26,16 @@ def draw_quad(ctx, program, corners=((-1, -1), (1, 1)), z=0.0, shade=0.5):
 
 def pair(ctx, vertex, fragment, vertex_glsl, fragment_glsl):
     return program_pair(ctx, python=(vertex, fragment), glsl=(vertex_glsl, fragment_glsl))
+
+
+def vertex(in_pos: vec3, in_shade: float) -> {"gl_Position": vec4, "v_shade": float}:
+    """The Python twin of VERTEX_GLSL."""
+    return vec4(in_pos, 1.0), in_shade
+
+
+def fragment(v_shade: float) -> vec4:
+    """The Python twin of FRAGMENT_GLSL."""
+    return vec4(v_shade, 0.25, 0.75, 1.0)
 
 
 VERTEX_GLSL = """#version 330

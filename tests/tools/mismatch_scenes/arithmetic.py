@@ -1,11 +1,7 @@
 """Differs in the fragment shader's arithmetic only: the Python side halves the red channel."""
 from pipeline.glsl import *
 
-from _differing import FRAGMENT_GLSL, SIZE, VERTEX_GLSL, draw_quad, framebuffer, pair
-
-
-def vertex(in_pos: vec3, in_shade: float) -> {"gl_Position": vec4, "v_shade": float}:
-    return vec4(in_pos, 1.0), in_shade
+from _differing import FRAGMENT_GLSL, SIZE, VERTEX_GLSL, draw_quad, framebuffer, pair, vertex
 
 
 def fragment(v_shade: float) -> vec4:

@@ -1,15 +1,5 @@
 """Differs in coverage: OpenGL's vertex shader moves the quad's right edge from x = 8 to x = 9 (window)."""
-from pipeline.glsl import *
-
-from _differing import FRAGMENT_GLSL, SIZE, draw_quad, framebuffer, pair
-
-
-def vertex(in_pos: vec3, in_shade: float) -> {"gl_Position": vec4, "v_shade": float}:
-    return vec4(in_pos, 1.0), in_shade
-
-
-def fragment(v_shade: float) -> vec4:
-    return vec4(v_shade, 0.25, 0.75, 1.0)
+from _differing import FRAGMENT_GLSL, SIZE, draw_quad, fragment, framebuffer, pair, vertex
 
 
 VERTEX_GLSL = """#version 330

@@ -1,16 +1,6 @@
 """Differs in depth: two quads, shade 0.25 at z = -0.5 then shade 0.75 at z = 0.5; OpenGL's vertex shader
 negates z, so there the second quad is in front."""
-from pipeline.glsl import *
-
-from _differing import FRAGMENT_GLSL, SIZE, draw_quad, framebuffer, pair
-
-
-def vertex(in_pos: vec3, in_shade: float) -> {"gl_Position": vec4, "v_shade": float}:
-    return vec4(in_pos, 1.0), in_shade
-
-
-def fragment(v_shade: float) -> vec4:
-    return vec4(v_shade, 0.25, 0.75, 1.0)
+from _differing import FRAGMENT_GLSL, SIZE, draw_quad, fragment, framebuffer, pair, vertex
 
 
 VERTEX_GLSL = """#version 330
